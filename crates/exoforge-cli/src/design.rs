@@ -18,6 +18,7 @@ use exoforge_study::core::sizing::{
     Candidate, CheckId, CheckStatus, Evaluation, LoopStatus, RankBy, Requirements,
     RotorInertiaPolicy,
 };
+use exoforge_study::design::summary::PractitionerSummary;
 use exoforge_study::design::{design_from_file, DesignRun};
 use exoforge_study::io::design_toml::DesignFile;
 use serde_json::{json, Value};
@@ -29,6 +30,9 @@ use std::time::Instant;
 pub enum DesignMethod {
     /// Exoforge: dynamic torques, every motor and gearbox check, mass feedback.
     Exoforge,
+    /// Exoforge's design with the support/swing model instead of a ground reaction (estimated
+    /// from the kinematics when the motion has none measured).
+    SupportSwing,
     /// Kavalieros et al. (2022): eq. (1)–(4) as printed, peak + one SD against nominal torque ×
     /// 160, side by side with Exoforge's result for the same inputs.
     Kavalieros2022,
@@ -192,10 +196,14 @@ fn rank_by(args: &DesignArgs) -> Result<Option<RankBy>, CliError> {
 
 /// The design file of `--config` (the defaults without one).
 pub fn config(args: &DesignArgs) -> Result<DesignFile, CliError> {
-    Ok(match &args.config {
+    let mut cfg = match &args.config {
         Some(p) => DesignFile::read(p).map_err(|e| CliError::input(e.0))?,
         None => DesignFile::default(),
-    })
+    };
+    if args.method == DesignMethod::SupportSwing {
+        cfg.torque_method = Some("support-swing".into());
+    }
+    Ok(cfg)
 }
 
 /// The catalog of `--catalog` / `--bundled`.
@@ -229,9 +237,9 @@ pub fn execute(args: &DesignArgs) -> Result<DesignRun, CliError> {
 
 pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
     if args.actuation == Actuation::Hydraulic {
-        if args.method != DesignMethod::Exoforge {
+        if args.method == DesignMethod::Kavalieros2022 {
             return Err(CliError::input(
-                "--actuation hydraulic goes with --method exoforge (the default)",
+                "--actuation hydraulic goes with --method exoforge (the default) or support-swing",
             ));
         }
         return hydraulic::run(args);
@@ -512,9 +520,100 @@ fn summary(d: &DesignRun) -> Report {
             ));
         }
     }
+    let practitioner = d.summary(&d.options.energy);
+    for n in practitioner_notes(&practitioner) {
+        r.note(n);
+    }
     r.note(format!("run time {:.3} s", d.elapsed_s));
     r.metadata = metadata(d, &finals);
+    r.metadata.insert(
+        "practitioner_summary".into(),
+        serde_json::to_value(&practitioner).unwrap_or(Value::Null),
+    );
     r
+}
+
+/// The practitioner's summary in lines: chosen parts and sources, alternatives, energy, battery,
+/// mass budget, cost.
+fn practitioner_notes(s: &PractitionerSummary) -> Vec<String> {
+    let mut out = Vec::new();
+    let figure =
+        |v: Option<f64>, unit: &str| v.map_or("—".to_string(), |v| format!("{v:.3} {unit}"));
+    for j in &s.joints {
+        out.push(match &j.chosen {
+            Some(c) => format!(
+                "summary {}: {c} ({}), {} per drive{}; sources: {}",
+                j.joint,
+                j.technology.as_deref().unwrap_or(""),
+                figure(j.drive_mass_kg, "kg"),
+                if j.verified { "" } else { " — FAILS its checks with its own mass on the model (the loop did not settle on a passing choice)" },
+                j.sources.join("; ")
+            ),
+            None => format!("summary {}: no candidate passes every check", j.joint),
+        });
+        for a in &j.alternatives {
+            let failing: Vec<String> = a
+                .failing
+                .iter()
+                .map(|f| match f.margin {
+                    Some(m) => format!("{} (margin {m:.3})", f.check),
+                    None => format!("{} ({})", f.check, f.status),
+                })
+                .collect();
+            out.push(format!(
+                "summary {} {}: {} ({}), {}{}; {}",
+                j.joint,
+                a.role,
+                a.candidate,
+                a.technology,
+                figure(a.mass_kg, "kg"),
+                a.mass_difference_kg
+                    .map_or(String::new(), |d| format!(" ({d:+.3} kg)")),
+                if failing.is_empty() {
+                    "passes every check".to_string()
+                } else {
+                    format!("fails {}", failing.join(", "))
+                }
+            ));
+        }
+        match (&j.energy, &j.energy_note) {
+            (Some(e), note) => out.push(format!(
+                "summary {} energy per stride (one drive): {}{:.2} J drawn = motor work {:.2} J − {:.2} J returned by the joint + copper losses {:.2} J − regenerated {:.2} J; joint work +{:.2} / {:.2} J; peak electrical power {:.1} W",
+                j.joint, if note.is_some() { "≥ " } else { "" }, e.drawn_j, e.motor_positive_work_j, -e.motor_negative_work_j, e.copper_loss_j, e.regenerated_j,
+                j.joint_positive_work_j, j.joint_negative_work_j, e.peak_electrical_power_w
+            ) + &note.as_ref().map_or(String::new(), |n| format!(" ({n})"))),
+            (None, Some(n)) => out.push(format!("summary {} energy: unknown ({n})", j.joint)),
+            (None, None) => {}
+        }
+    }
+    out.push(format!(
+        "summary energy{}: {} per stride (both legs), mean electrical power {}; {:.2} h of walking = {} of cells ({:.0} Wh/kg) = {}",
+        if s.energy_is_lower_bound { " (lower bounds: copper losses of a drive unknown)" } else { "" },
+        figure(s.energy_per_stride_j, "J"),
+        figure(s.mean_electrical_power_w, "W"),
+        s.options.walking_time_h,
+        figure(s.battery_energy_wh, "Wh"),
+        s.options.energy_density_wh_per_kg,
+        figure(s.battery_cell_mass_kg, "kg"),
+    ));
+    let items: Vec<String> = s
+        .mass_budget
+        .iter()
+        .map(|m| format!("{} {:.3} kg", m.item, m.mass_kg))
+        .collect();
+    out.push(format!(
+        "summary worn mass (both legs): {:.3} kg = {}",
+        s.worn_mass_kg,
+        items.join(" + ")
+    ));
+    if let Some(c) = s.drives_cost {
+        out.push(format!(
+            "summary cost of the drives (both legs): {c:.0} {}",
+            s.currency.as_deref().unwrap_or("")
+        ));
+    }
+    out.extend(s.notes.iter().map(|n| format!("summary {n}")));
+    out
 }
 
 fn metadata(d: &DesignRun, finals: &[Option<Evaluation>]) -> serde_json::Map<String, Value> {

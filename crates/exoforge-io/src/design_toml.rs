@@ -21,6 +21,9 @@ pub struct DesignFile {
     pub side: Option<String>,
     /// Low-pass cutoff (Hz) for the derivatives; 0 = finite differences.
     pub cutoff_hz: Option<f64>,
+    /// How the joint torques are computed: "exoforge" (default: the measured ground reaction,
+    /// else one estimated from the kinematics) or "support-swing" (the paper's model).
+    pub torque_method: Option<String>,
     /// Exoskeleton TOML (relative to this file); default: the bundled
     /// data/examples/exo_lower_limb.toml.
     pub exoskeleton: Option<PathBuf>,
@@ -39,6 +42,8 @@ pub struct DesignFile {
     pub ratio_study: RatioFile,
     #[serde(default)]
     pub paper: PaperFile,
+    #[serde(default)]
+    pub battery: BatteryFile,
 }
 
 #[derive(Debug, Default, Deserialize, Clone)]
@@ -112,6 +117,18 @@ pub struct RatioFile {
 pub struct PaperFile {
     /// The paper's fixed gear ratio (160:1).
     pub gear_ratio: Option<f64>,
+}
+
+/// The practitioner's summary: how long the wearer walks on one charge, the cells' energy
+/// density, and the regeneration rule.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatteryFile {
+    pub walking_time_h: Option<f64>,
+    #[serde(rename = "energy_density_Wh_per_kg")]
+    pub energy_density_wh_per_kg: Option<f64>,
+    /// Fraction of generated electrical energy returned to the battery (0 = none).
+    pub regeneration_efficiency: Option<f64>,
 }
 
 /// Default assistance fraction and safety factor of a joint.

@@ -65,6 +65,7 @@ input_errors!(
     exoforge_core::template::human::HumanChainError,
     exoforge_core::template::TemplateError,
     exoforge_core::gait::phases::LegDynamicsError,
+    exoforge_core::gait::ground_estimate::GroundEstimateError,
     exoforge_core::sizing::SizingError,
     exoforge_core::hydraulics::HydraulicsError,
     exoforge_io::urdf::UrdfError,

@@ -15,6 +15,7 @@ pub mod catalog;
 pub mod design;
 pub mod error;
 pub mod exoskeleton;
+pub mod ground;
 pub mod hydraulic;
 pub mod motion;
 pub mod person;

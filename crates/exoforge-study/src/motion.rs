@@ -13,7 +13,9 @@
 use crate::error::StudyError;
 use exoforge_core::gait::phases::GaitEvents;
 use exoforge_core::motion::cycle::TimeScale;
-use exoforge_core::motion::{fill_derivatives, Differentiation, GaitEventKind, Motion, Side};
+use exoforge_core::motion::{
+    fill_derivatives, Differentiation, GaitEvent, GaitEventKind, Motion, Side,
+};
 use exoforge_io::motions::{load_motion, LoadOptions, LoadedMotion};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -89,6 +91,8 @@ pub enum StrideSource {
 #[serde(rename_all = "snake_case")]
 pub enum EventsSource {
     Motion,
+    /// Detected from the foot kinematics (the motion had none; [`PreparedMotion::adopt_kinematic_events`]).
+    FootKinematics,
     Given,
     Assumed,
 }
@@ -130,6 +134,7 @@ impl Stride {
         };
         let events = match self.events_source {
             EventsSource::Motion => "from the motion",
+            EventsSource::FootKinematics => "from the foot kinematics: the motion has no events",
             EventsSource::Given => "as given",
             EventsSource::Assumed => "assumed: the motion has no events",
         };
@@ -164,6 +169,35 @@ impl PreparedMotion {
     /// Times of the stride's samples (s).
     pub fn stride_time_s(&self) -> &[f64] {
         &self.loaded.motion.time_s[self.stride.start_index..self.stride.end_index]
+    }
+
+    /// Gives a motion without events of the studied side `events` detected from its foot
+    /// kinematics, and chooses its stride again by the module's rule (a multi-stride recording
+    /// is cut at its first two heel strikes). Returns whether they were adopted: a motion with
+    /// events of its own keeps them.
+    pub fn adopt_kinematic_events(
+        &mut self,
+        events: &[GaitEvent],
+        spec: &MotionSpec,
+    ) -> Result<bool, StudyError> {
+        let side = self.stride.side;
+        let motion = &mut self.loaded.motion;
+        if motion.events.iter().any(|e| e.side == side) || !events.iter().any(|e| e.side == side) {
+            return Ok(false);
+        }
+        motion.events = events.to_vec();
+        let old = self.stride.describe();
+        let mut stride = choose_stride(motion, spec)?;
+        if stride.events_source == EventsSource::Motion {
+            stride.events_source = EventsSource::FootKinematics;
+        }
+        let new = stride.describe();
+        match self.notes.iter_mut().find(|n| **n == old) {
+            Some(note) => *note = new,
+            None => self.notes.push(new),
+        }
+        self.stride = stride;
+        Ok(true)
     }
 }
 

@@ -22,9 +22,14 @@ use serde::Serialize;
 #[serde(rename_all = "snake_case")]
 pub enum TorqueMethod {
     /// Multibody inverse dynamics: the measured ground reaction if the motion has one, else the
-    /// support/swing model.
+    /// reaction estimated from its kinematics ([`crate::ground`]); the support/swing model only
+    /// where no estimate can be made (said in the notes).
     #[default]
     Exoforge,
+    /// The support/swing model of the paper's method whatever the motion holds: hip as base in
+    /// swing, foot as base in support with the body above the hip as load, shared linearly in
+    /// double support.
+    SupportSwing,
     /// kavalieros2022 eq. (1)–(4) as printed (static; replication only, docs/kavalieros2022.md).
     Kavalieros2022,
 }
@@ -68,7 +73,17 @@ pub enum GroundSource {
         feet_measured: usize,
         trial_leg_length_m: f64,
     },
-    /// No measured reaction: the support/swing model.
+    /// No measured reaction: estimated from the motion's kinematics for a body of
+    /// `body_mass_kg` ([`crate::ground`]), then scaled by the same rule as a measured one.
+    Estimated {
+        body_mass_kg: f64,
+        trial_leg_length_m: f64,
+        /// The hip trajectory was rebuilt from the feet on the floor (the motion had none).
+        hip_reconstructed: bool,
+        /// What the estimate was measured to reach ([`crate::ground::ESTIMATE_ACCURACY`]).
+        accuracy: &'static str,
+    },
+    /// The support/swing model (asked for, or no reaction measured and none estimable).
     SupportSwing,
 }
 
@@ -109,7 +124,7 @@ impl Study {
     /// Loads and checks everything once.
     pub fn prepare(&self) -> Result<Prepared, StudyError> {
         let flags = self.person_flags.unwrap_or(PersonFlags::CLI);
-        let motion = prepare_motion(&self.motion)?;
+        let mut motion = prepare_motion(&self.motion)?;
         let person = resolve(&self.person, &motion.loaded, &flags)?;
         let exoskeleton = self.exoskeleton.load()?;
         if let Some(e) = &exoskeleton {
@@ -120,7 +135,8 @@ impl Study {
                 .map_err(|err| StudyError::from(err).context(&e.source))?;
         }
         let trial_leg = trial_leg_length_m(&motion, Some(&person), &flags)?;
-        let (cycle, ground, mut notes) = self.stride_cycle(&motion, trial_leg)?;
+        let (cycle, ground, mut notes) =
+            self.stride_cycle(&mut motion, trial_leg, || Ok(person.clone()))?;
         for (k, n) in person.notes.iter().enumerate() {
             notes.insert(motion.notes.len() + k, n.clone());
         }
@@ -150,24 +166,65 @@ impl Study {
         &self,
     ) -> Result<(PreparedMotion, Cycle, GroundSource, Vec<String>), StudyError> {
         let flags = self.person_flags.unwrap_or(PersonFlags::CLI);
-        let motion = prepare_motion(&self.motion)?;
+        let mut motion = prepare_motion(&self.motion)?;
         let trial_leg = trial_leg_length_m(&motion, None, &flags)?;
-        let (cycle, ground, notes) = self.stride_cycle(&motion, trial_leg)?;
+        let loaded = motion.loaded.clone();
+        let (cycle, ground, notes) = self.stride_cycle(&mut motion, trial_leg, || {
+            // The trial's own subject where the motion carries one, else the reference person.
+            match resolve(&PersonSpec::default(), &loaded, &flags) {
+                Ok(p) => Ok(p),
+                Err(_) => resolve(&reference_person(), &loaded, &flags),
+            }
+        })?;
         Ok((motion, cycle, ground, notes))
     }
 
     /// The stride's cycle; `trial_leg_length_m` `None` when the trial's subject is unknown (its
-    /// ground reaction cannot be scaled to anyone and is left out).
+    /// measured ground reaction cannot be scaled to anyone and is left out). Without a usable
+    /// measured reaction the reaction is estimated from the kinematics for `performer` (the
+    /// person who walks the motion), whose foot events also cut a motion that has none.
     fn stride_cycle(
         &self,
-        motion: &PreparedMotion,
+        motion: &mut PreparedMotion,
         trial_leg_length_m: Option<f64>,
+        performer: impl FnOnce() -> Result<Person, StudyError>,
     ) -> Result<(Cycle, GroundSource, Vec<String>), StudyError> {
+        let side = motion.stride.side;
+        let measured = match self.options.method {
+            TorqueMethod::Exoforge => ground_reactions(motion.motion(), side),
+            TorqueMethod::SupportSwing | TorqueMethod::Kavalieros2022 => None,
+        };
+        let mut estimate_notes = Vec::new();
+        if measured.is_some() && trial_leg_length_m.is_none() {
+            estimate_notes.push("the motion's measured ground reactions are not used: the trial's subject is unknown, so they cannot be scaled to other people".to_string());
+        }
+        let measured = measured.zip(trial_leg_length_m);
+        let estimated = match (self.options.method, &measured) {
+            (TorqueMethod::Exoforge, None) => {
+                match performer().and_then(|p| crate::ground::estimate(motion.motion(), &p)) {
+                    Ok(e) => {
+                        if motion.adopt_kinematic_events(&e.estimate.events, &self.motion)? {
+                            estimate_notes.push("gait events detected from the foot kinematics (the motion has none; docs/ground_estimate.md)".to_string());
+                        }
+                        Some(e)
+                    }
+                    Err(why) => {
+                        estimate_notes.push(format!(
+                            "torques: the ground reaction could not be estimated from the kinematics ({why}); the support/swing model is used"
+                        ));
+                        None
+                    }
+                }
+            }
+            _ => None,
+        };
         let m = motion.motion();
         let stride = &motion.stride;
         let range = stride.start_index..stride.end_index;
-        let states: Vec<LegState> =
-            leg_states(m, stride.side).map_err(StudyError::input)?[range.clone()].to_vec();
+        let states: Vec<LegState> = match &estimated {
+            Some(e) => e.estimate.states(side)[range.clone()].to_vec(),
+            None => leg_states(m, side).map_err(StudyError::input)?[range.clone()].to_vec(),
+        };
         let time_s = &m.time_s[range.clone()];
         let mut cycle = Cycle::new(
             &m.name,
@@ -179,59 +236,81 @@ impl Study {
         )
         .map_err(StudyError::input)?;
         let mut notes = motion.notes.clone();
-        let measured = match (self.options.method, ground_reactions(m, stride.side)) {
-            (TorqueMethod::Exoforge, Some(r)) => Some(r),
-            _ => None,
-        };
-        let ground = match (measured, trial_leg_length_m) {
-            (Some(reactions), Some(trial_leg_length_m)) => {
-                let hip = format!("hip_x{}", stride.side.suffix());
-                if m.position(&hip).is_none() {
-                    return Err(StudyError::input(format!(
-                        "motion '{}' has ground reactions but no hip-joint trajectory ({hip}, hip_y{}): the ground reaction and the leg must share the lab frame",
-                        m.name,
-                        stride.side.suffix()
-                    )));
-                }
-                let vertical: Vec<Vec<f64>> = m
-                    .ground
-                    .iter()
-                    .map(|g| g.force_n[range.clone()].iter().map(|f| f[1]).collect())
-                    .collect();
-                let feet: Vec<&[f64]> = vertical.iter().map(Vec::as_slice).collect();
-                let supported_mass_kg = TrialGround::supported_mass_kg(&feet, &cycle.weight_s);
-                cycle = cycle
-                    .with_ground(TrialGround {
-                        reactions: reactions[range.clone()].to_vec(),
-                        supported_mass_kg,
-                        trial_leg_length_m,
-                    })
-                    .map_err(StudyError::input)?;
-                notes.push(format!(
-                    "torques: the trial's measured ground reaction on the foot at the centre of pressure, pelvis driven by the hip trajectory and trunk angle (multibody, Winter's bottom-up method); over the stride the vertical force of {} carries {supported_mass_kg:.2} kg, scaled to the weight carried here (body + worn exoskeleton; docs/study.md)",
-                    if feet.len() == 1 { "the measured foot and the other taken half a stride later" } else { "both feet" }
-                ));
-                GroundSource::Measured {
+        notes.append(&mut estimate_notes);
+        let ground = if let Some((reactions, trial_leg_length_m)) = measured {
+            let hip = format!("hip_x{}", side.suffix());
+            if m.position(&hip).is_none() {
+                return Err(StudyError::input(format!(
+                    "motion '{}' has ground reactions but no hip-joint trajectory ({hip}, hip_y{}): the ground reaction and the leg must share the lab frame",
+                    m.name,
+                    side.suffix()
+                )));
+            }
+            let vertical: Vec<Vec<f64>> = m
+                .ground
+                .iter()
+                .map(|g| g.force_n[range.clone()].iter().map(|f| f[1]).collect())
+                .collect();
+            let feet: Vec<&[f64]> = vertical.iter().map(Vec::as_slice).collect();
+            let supported_mass_kg = TrialGround::supported_mass_kg(&feet, &cycle.weight_s);
+            cycle = cycle
+                .with_ground(TrialGround {
+                    reactions: reactions[range.clone()].to_vec(),
                     supported_mass_kg,
-                    feet_measured: feet.len(),
                     trial_leg_length_m,
-                }
+                })
+                .map_err(StudyError::input)?;
+            notes.push(format!(
+                "torques: the trial's measured ground reaction on the foot at the centre of pressure, pelvis driven by the hip trajectory and trunk angle (multibody, Winter's bottom-up method); over the stride the vertical force of {} carries {supported_mass_kg:.2} kg, scaled to the weight carried here (body + worn exoskeleton; docs/study.md)",
+                if feet.len() == 1 { "the measured foot and the other taken half a stride later" } else { "both feet" }
+            ));
+            GroundSource::Measured {
+                supported_mass_kg,
+                feet_measured: feet.len(),
+                trial_leg_length_m,
             }
-            (measured, _) => {
-                if measured.is_some() {
-                    notes.push("the motion's ground reactions are not used: the trial's subject is unknown, so they cannot be scaled to other people".into());
-                }
-                if self.options.method == TorqueMethod::Exoforge {
-                    notes.push("torques: support/swing model without force plate (hip as base in swing, foot as base in support with the body above the hip as load, shared linearly in double support)".into());
-                }
-                GroundSource::SupportSwing
+        } else if let Some(e) = estimated {
+            cycle = cycle
+                .with_ground(TrialGround {
+                    reactions: e.estimate.side(side)[range.clone()].to_vec(),
+                    supported_mass_kg: e.body_mass_kg,
+                    trial_leg_length_m: e.leg_length_m,
+                })
+                .map_err(StudyError::input)?;
+            notes.push(format!(
+                "torques: the ground reaction estimated from the kinematics for a body of {:.2} kg (no force data), multibody inverse dynamics as for a measured one, scaled to the weight carried here (body + worn exoskeleton)",
+                e.body_mass_kg
+            ));
+            notes.extend(
+                e.estimate
+                    .notes
+                    .iter()
+                    .map(|n| format!("ground estimate: {n}")),
+            );
+            notes.push(crate::ground::ESTIMATE_ACCURACY.to_string());
+            GroundSource::Estimated {
+                body_mass_kg: e.body_mass_kg,
+                trial_leg_length_m: e.leg_length_m,
+                hip_reconstructed: e.hip_reconstructed(),
+                accuracy: crate::ground::ESTIMATE_ACCURACY,
             }
+        } else {
+            if self.options.method != TorqueMethod::Kavalieros2022 {
+                notes.push("torques: support/swing model without force plate (hip as base in swing, foot as base in support with the body above the hip as load, shared linearly in double support)".into());
+            }
+            GroundSource::SupportSwing
         };
         if self.options.mode == DynamicsMode::Static {
             notes.push("static mode: gravity (and any ground reaction) only, no segment inertia (quasi-static)".into());
         }
         Ok((cycle, ground, notes))
     }
+}
+
+/// The person a population's stride is walked by when its motion carries no subject: a
+/// 1.75 m, 75 kg man of the default table (the reaction is then scaled to each subject).
+pub fn reference_person() -> PersonSpec {
+    PersonSpec::new(exoforge_core::anthropometry::Sex::Male, 1.75, 75.0)
 }
 
 /// Thigh + shank of the person the measured ground reaction belongs to: the trial's own

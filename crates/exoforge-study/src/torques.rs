@@ -129,7 +129,7 @@ impl Prepared {
                     vec!["—"; angle_rad.len()],
                 )
             }
-            TorqueMethod::Exoforge => {
+            TorqueMethod::Exoforge | TorqueMethod::SupportSwing => {
                 let total = self.joint_torques(exo)?;
                 let split = match exo {
                     Some(e) => {
@@ -229,7 +229,9 @@ impl Prepared {
         }
         notes.push("sign convention: torque = generalised force conjugate to the angle, applied to the distal segment; + = flexion (hip, knee) / dorsiflexion (ankle); power = torque × angular velocity".into());
         let ground_scaling = match self.ground {
-            GroundSource::Measured { .. } => Some(self.ground_scaling(exo, &chain)),
+            GroundSource::Measured { .. } | GroundSource::Estimated { .. } => {
+                Some(self.ground_scaling(exo, &chain))
+            }
             GroundSource::SupportSwing => None,
         };
         if let Some(g) = ground_scaling {

@@ -16,8 +16,11 @@ use std::path::PathBuf;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Method {
     /// Exoforge's multibody inverse dynamics (with the measured GRF if the motion has it,
-    /// otherwise the support/swing model).
+    /// otherwise a GRF estimated from the kinematics).
     Exoforge,
+    /// Multibody inverse dynamics with the support/swing model of the paper's method instead of
+    /// a ground reaction.
+    SupportSwing,
     /// The kavalieros2022 paper's equations (1)–(4) as printed (static; replication only).
     Kavalieros2022,
 }
@@ -148,6 +151,7 @@ impl TorquesArgs {
                 },
                 method: match self.method {
                     Method::Exoforge => TorqueMethod::Exoforge,
+                    Method::SupportSwing => TorqueMethod::SupportSwing,
                     Method::Kavalieros2022 => TorqueMethod::Kavalieros2022,
                 },
             },

@@ -9,6 +9,7 @@
 
 use super::DesignRun;
 use exoforge_study::core::sizing::{CheckStatus, JointProfile};
+use exoforge_study::design::summary::PractitionerSummary;
 use plotters::prelude::*;
 
 pub(super) fn esc(s: &str) -> String {
@@ -390,11 +391,14 @@ figure {{ margin: 1em 0; }}
 <figure id="plot-mass-margin" class="plot">{scatter}<figcaption>Every motor × gearbox with a known mass: mass vs smallest margin.</figcaption></figure>
 <h2>Checks of the chosen parts</h2>
 {check_tables}
+<h2>Practitioner's summary</h2>
+{practitioner}
 <script>
 document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
 </script>
 </body></html>
 "#,
+        practitioner = practitioner_html(&d.summary(&d.options.energy)),
         exo = esc(&m.exo.name),
         motion = esc(&m.prepared.motion.motion().name),
         cat = esc(&d.parts.source),
@@ -405,5 +409,96 @@ document.body.setAttribute("data-plots", String(document.querySelectorAll("figur
         } else {
             "does NOT pass"
         },
+    )
+}
+
+/// The practitioner's summary as tables: parts and sources, alternatives, energy, mass budget.
+fn practitioner_html(s: &PractitionerSummary) -> String {
+    let f = |v: Option<f64>| {
+        v.filter(|x| x.is_finite())
+            .map_or("—".into(), |x| format!("{x:.3}"))
+    };
+    let mut parts = String::new();
+    let mut alternatives = String::new();
+    for j in &s.joints {
+        let e = j.energy.as_ref();
+        parts += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}{}</td><td>{}</td><td>{}</td><td style=\"text-align:left\">{}</td></tr>\n",
+            esc(&j.joint),
+            esc(j.chosen.as_deref().unwrap_or("none passes")),
+            esc(j.technology.as_deref().unwrap_or("")),
+            if j.verified { "yes" } else { "NO" },
+            f(j.drive_mass_kg),
+            if j.energy_is_lower_bound { "≥ " } else { "" },
+            f(e.map(|e| e.drawn_j)),
+            if j.energy_is_lower_bound { "unknown".into() } else { f(e.map(|e| e.copper_loss_j)) },
+            f(e.map(|e| e.peak_electrical_power_w)),
+            j.sources.iter().map(|x| esc(x)).collect::<Vec<_>>().join("<br>")
+        );
+        for a in &j.alternatives {
+            let failing: Vec<String> = a
+                .failing
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{} ({})",
+                        c.check,
+                        c.margin.map_or(c.status.to_string(), |m| format!("{m:.3}"))
+                    )
+                })
+                .collect();
+            alternatives += &format!(
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td style=\"text-align:left\">{}</td></tr>\n",
+                esc(&j.joint), a.role, esc(&a.candidate), esc(&a.technology), f(a.mass_kg),
+                f(a.mass_difference_kg), a.min_margin, esc(&failing.join(", "))
+            );
+        }
+    }
+    let budget: String = s
+        .mass_budget
+        .iter()
+        .map(|m| {
+            format!(
+                "<tr><td>{}</td><td>{:.3}</td><td style=\"text-align:left\">{}</td></tr>",
+                esc(&m.item),
+                m.mass_kg,
+                esc(&m.basis)
+            )
+        })
+        .collect();
+    let notes: String = s
+        .notes
+        .iter()
+        .map(|n| format!("<li>{}</li>", esc(n)))
+        .collect();
+    format!(
+        r#"<table><tr><th>joint</th><th>chosen</th><th>technology</th><th>verified</th><th>drive mass (kg)</th><th>energy per stride, one drive (J)</th><th>copper loss (J)</th><th>peak electrical power (W)</th><th>sources</th></tr>
+{parts}</table>
+<p>Both legs: {energy} J per stride{bound}, mean electrical power {power} W; {hours:.2} h of walking: {wh} Wh of cells = {cells} kg at {density:.0} Wh/kg. Drives (both legs): {cost}.</p>
+<h3>Alternatives</h3>
+<table><tr><th>joint</th><th>role</th><th>candidate</th><th>technology</th><th>mass (kg)</th><th>Δ mass (kg)</th><th>min margin</th><th>failing checks (margin)</th></tr>
+{alternatives}</table>
+<h3>Worn mass budget (both legs)</h3>
+<table><tr><th>item</th><th>mass (kg)</th><th>basis</th></tr>
+{budget}<tr><th>total</th><th>{total:.3}</th><th></th></tr></table>
+<ul>{notes}</ul>"#,
+        energy = f(s.energy_per_stride_j),
+        bound = if s.energy_is_lower_bound {
+            " (a lower bound: a drive's copper losses are unknown)"
+        } else {
+            ""
+        },
+        power = f(s.mean_electrical_power_w),
+        hours = s.options.walking_time_h,
+        wh = f(s.battery_energy_wh),
+        cells = f(s.battery_cell_mass_kg),
+        density = s.options.energy_density_wh_per_kg,
+        cost = s
+            .drives_cost
+            .map_or("price not known for every part".into(), |c| format!(
+                "{c:.0} {}",
+                esc(s.currency.as_deref().unwrap_or(""))
+            )),
+        total = s.worn_mass_kg,
     )
 }

@@ -19,6 +19,8 @@
 //! - [`feedback`]: the mass-feedback loop (Kavalieros et al. 2022, steps A → B): chosen
 //!   actuators go on the model, torques are recomputed, selection repeats until the choice no
 //!   longer changes; oscillation is detected.
+//! - [`energy`]: the electrical energy a drive draws over the cycle (mechanical power, copper
+//!   losses I²R, a stated regeneration rule).
 //! - [`paper`]: the paper's own rule (peak + one standard deviation against nominal torque ×
 //!   ratio), for the replication mode.
 //!
@@ -29,6 +31,7 @@
 //! temperatures the fraction of the allowed rise over ambient left.
 
 pub mod checks;
+pub mod energy;
 pub mod feedback;
 pub mod paper;
 pub mod profile;

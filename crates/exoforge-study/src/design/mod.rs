@@ -6,6 +6,7 @@
 mod model;
 pub mod paper;
 mod parts;
+pub mod summary;
 
 pub use model::{DesignJoint, DesignModel, Torques, DEFAULT_HOLD_DEG, DEFAULT_HOLD_SUPPORT_SHARE};
 pub use parts::{gearbox_spec, load_parts, motor_spec, Parts};
@@ -15,7 +16,7 @@ use crate::error::StudyError;
 use crate::exoskeleton::ExoSpec;
 use crate::motion::{MotionSpec, DEFAULT_CUTOFF_HZ};
 use crate::person::{BspChoice, PersonFlags, PersonSpec};
-use crate::study::Study;
+use crate::study::{Study, StudyOptions, TorqueMethod};
 use exoforge_catalog::DataPolicy;
 use exoforge_core::anthropometry::{BspModel, Sex};
 use exoforge_core::motion::Side;
@@ -63,6 +64,15 @@ pub fn study_from_file(cfg: &DesignFile, path: Option<&Path>) -> Result<Study, S
             )))
         }
     };
+    let method = match cfg.torque_method.as_deref().unwrap_or("exoforge") {
+        "exoforge" => TorqueMethod::Exoforge,
+        "support-swing" => TorqueMethod::SupportSwing,
+        other => {
+            return Err(StudyError::input(format!(
+                "{prefix}torque_method = '{other}'; allowed: exoforge, support-swing"
+            )))
+        }
+    };
     let motion = MotionSpec {
         cycle_duration_s: cfg.cycle_duration_s,
         side,
@@ -99,7 +109,10 @@ pub fn study_from_file(cfg: &DesignFile, path: Option<&Path>) -> Result<Study, S
         exoskeleton,
         motion,
         person_flags: Some(PersonFlags::CONFIG),
-        ..Default::default()
+        options: StudyOptions {
+            method,
+            ..Default::default()
+        },
     })
 }
 
@@ -119,6 +132,8 @@ pub fn catalog_from_file(
 #[derive(Clone, Copy, Debug)]
 pub struct DesignOptions {
     pub rank_by: RankBy,
+    /// Battery and regeneration figures of the practitioner's summary.
+    pub energy: summary::EnergyOptions,
     pub top_k: usize,
     pub max_iterations: usize,
     pub ratio_study: RatioStudyOptions,
@@ -161,6 +176,7 @@ impl DesignOptions {
         }
         Ok(DesignOptions {
             rank_by: rank_by.or(cfg.selection.rank_by).unwrap_or_default(),
+            energy: summary::EnergyOptions::from_file(cfg)?,
             top_k,
             max_iterations,
             ratio_study: ro,
