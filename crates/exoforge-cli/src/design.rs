@@ -18,7 +18,10 @@ use exoforge_study::core::sizing::{
     Candidate, CheckId, CheckStatus, Evaluation, LoopStatus, RankBy, Requirements,
     RotorInertiaPolicy,
 };
-use exoforge_study::design::summary::PractitionerSummary;
+use exoforge_study::design::compare::Comparison;
+use exoforge_study::design::summary::{
+    failing as summary_failing, FailingCheck, PractitionerSummary,
+};
 use exoforge_study::design::{design_from_file, DesignRun};
 use exoforge_study::io::design_toml::DesignFile;
 use serde_json::{json, Value};
@@ -65,6 +68,10 @@ pub struct DesignArgs {
     /// (catalog keys; a lone part is paired with its best partner).
     #[arg(long, value_name = "PART")]
     pub explain: Option<String>,
+    /// Check a given design at every sized joint beside the chosen one: 'MOTOR+GEARBOX' (or
+    /// 'MOTOR' for an integrated actuator; catalog keys). Repeatable.
+    #[arg(long, value_name = "DESIGN")]
+    pub compare: Vec<String>,
     #[arg(long, value_enum, default_value = "exoforge")]
     pub method: DesignMethod,
     /// Rank by mass (default), price or margin (overrides the config).
@@ -263,9 +270,22 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
             "--explain prints one candidate's checks; --report writes the design's report: give one of them",
         ));
     }
+    if args.explain.is_some() && !args.compare.is_empty() {
+        return Err(CliError::input(
+            "--explain prints one candidate's checks; --compare checks whole designs side by side: give one of them",
+        ));
+    }
     let d = execute(args)?;
     if let Some(part) = &args.explain {
         return explain(&d, part);
+    }
+    if !args.compare.is_empty() {
+        let comparisons = args
+            .compare
+            .iter()
+            .map(|spec| d.compare(spec))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(compare_report(&d, &comparisons));
     }
     let mut report = summary(&d);
     if let Some(path) = &args.report {
@@ -531,6 +551,108 @@ fn summary(d: &DesignRun) -> Report {
         serde_json::to_value(&practitioner).unwrap_or(Value::Null),
     );
     r
+}
+
+/// Given designs beside the chosen one, per joint.
+fn compare_report(d: &DesignRun, comparisons: &[Comparison]) -> Report {
+    let columns = [
+        "joint",
+        "design",
+        "passed",
+        "mass_kg",
+        "min_margin",
+        "limiting_check",
+        "peak_torque_Nm",
+        "rms_torque_Nm",
+        "failing_checks",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut r = Report::new(
+        format!(
+            "Designs compared with the chosen one: {} on {}",
+            d.model.exo.name,
+            d.model.prepared.motion.motion().name
+        ),
+        columns,
+    );
+    r.note("each compared design carries its own mass on the model (one pass: a fixed design's mass does not depend on the demand); every check against that demand");
+    for (k, j) in d.model.joints.iter().enumerate() {
+        let req = d.with_design[k].requirements();
+        let finals = d.final_evaluations();
+        let chosen_failing = finals[k].map(|e| summary_failing(&e)).unwrap_or_default();
+        r.push(vec![
+            j.name.clone().into(),
+            format!(
+                "chosen: {}",
+                d.outcome.design[k].map_or("none passes".into(), |c| d.parts.candidate_name(&c))
+            )
+            .into(),
+            finals[k].map_or(Cell::Empty, |_| {
+                Cell::from(yes_no(chosen_failing.is_empty()))
+            }),
+            finals[k].and_then(|e| e.mass_kg).into(),
+            finals[k]
+                .map(|e| e.min_margin())
+                .filter(|m| m.is_finite())
+                .into(),
+            finals[k]
+                .and_then(|e| e.limiting().map(|l| l.name.to_string()))
+                .map_or(Cell::Empty, Cell::from),
+            req.peak_torque_nm.into(),
+            req.rms_torque_nm.into(),
+            failing_text(&chosen_failing).into(),
+        ]);
+        for c in comparisons {
+            let cj = &c.joints[k];
+            r.push(vec![
+                j.name.clone().into(),
+                c.design.clone().into(),
+                Cell::from(yes_no(cj.passed)),
+                cj.mass_kg.into(),
+                Some(cj.min_margin).filter(|m| m.is_finite()).into(),
+                cj.limiting_check
+                    .map_or(Cell::Empty, |l| Cell::from(l.to_string())),
+                cj.peak_torque_nm.into(),
+                cj.rms_torque_nm.into(),
+                failing_text(&cj.failing).into(),
+            ]);
+        }
+    }
+    for c in comparisons {
+        if !c.derived_figures.is_empty() {
+            r.note(format!(
+                "{}: derived figures: {}",
+                c.design,
+                c.derived_figures.join("; ")
+            ));
+        }
+    }
+    r.metadata.insert(
+        "comparisons".into(),
+        serde_json::to_value(comparisons).unwrap_or(Value::Null),
+    );
+    r
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
+fn failing_text(f: &[FailingCheck]) -> String {
+    f.iter()
+        .map(|c| match (c.value, c.limit, c.margin) {
+            (Some(v), Some(l), Some(m)) => {
+                format!("{} {v:.4} vs {l:.4} {} (margin {m:.3})", c.check, c.unit)
+            }
+            _ => format!("{} ({})", c.check, c.status),
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// The practitioner's summary in lines: chosen parts and sources, alternatives, energy, battery,

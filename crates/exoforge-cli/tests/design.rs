@@ -326,3 +326,60 @@ fn a_part_added_to_the_catalog_is_a_design_candidate_without_extra_flags() {
     let out = run(&["design", "--bundled", "--explain", "ACME-FL-60"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
+
+/// `--compare` of the chosen design itself reproduces the run's own figures (an identity: the
+/// one pass with a fixed design's mass on the model is the loop's converged state), the paper's
+/// design (EC 90 flat + 160:1 strain-wave) lists the checks it fails, and an unknown part is
+/// exit 2 naming it.
+#[test]
+fn compare_checks_given_designs_beside_the_chosen_one() {
+    let design = json(&["design"]);
+    let chosen = design["metadata"]["joints"][0]["chosen"]["name"]
+        .as_str()
+        .unwrap()
+        .replace(" + ", "+");
+    let v = json(&[
+        "design",
+        "--compare",
+        &chosen,
+        "--compare",
+        "323772@maxon-2006+CSG-20-160",
+    ]);
+    let comparisons = v["metadata"]["comparisons"].as_array().unwrap();
+    assert_eq!(comparisons.len(), 2);
+    for (k, joint) in design["metadata"]["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
+        let same = &comparisons[0]["joints"][k];
+        if same["chosen"].as_str().map(|c| c.replace(" + ", "+")) == Some(chosen.clone()) {
+            assert_eq!(same["passed"], true);
+            let m = same["min_margin"].as_f64().unwrap();
+            let m0 = same["chosen_min_margin"].as_f64().unwrap();
+            assert!((m - m0).abs() < 1e-12, "{m} {m0}");
+            let mass = joint["chosen"]["mass_kg"].as_f64().unwrap();
+            assert!((same["mass_kg"].as_f64().unwrap() - mass).abs() < 1e-12);
+        }
+        let paper = &comparisons[1]["joints"][k];
+        assert_eq!(paper["passed"], false);
+        let failing: Vec<&str> = paper["failing"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["check"].as_str().unwrap())
+            .collect();
+        // 90 W EC 90 flat through 160:1: the reflected rotor inertia (J·N² ≈ 8.3 kg·m²) dwarfs
+        // the limb's and the motor is too weak for the RMS torque.
+        assert!(failing.contains(&"rotor-inertia"), "{failing:?}");
+        assert!(failing.contains(&"motor-rms-torque"), "{failing:?}");
+    }
+    let bad = exoforge(&["design", "--compare", "NO-SUCH-MOTOR+CSG-20-160"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        stderr(&bad).contains("no motor 'NO-SUCH-MOTOR'"),
+        "{}",
+        stderr(&bad)
+    );
+}

@@ -80,9 +80,12 @@ fn summary_sizes_the_bore_to_the_supply_pressure() {
     ]));
     for j in ["hip", "knee", "ankle"] {
         let r = row(&v, j);
-        // Continuous sizing: the peak required pressure equals the supply.
+        // Continuous sizing: the peak required pressure equals the supply (the bore from the
+        // forces) or is below it (the bore from the rod that Euler buckling needs).
+        let p = num(r, "peak_pressure_MPa");
+        let buckling_bound = r["checks"].as_str().unwrap().contains("rod buckling ok");
         assert!(
-            (num(r, "peak_pressure_MPa") - 10.0).abs() < 1e-6,
+            (p - 10.0).abs() < 1e-6 || (p < 10.0 && buckling_bound),
             "{j}: {r}"
         );
         assert!((num(r, "rod_mm") - 0.5 * num(r, "bore_mm")).abs() < 1e-9);
@@ -93,7 +96,6 @@ fn summary_sizes_the_bore_to_the_supply_pressure() {
         );
         assert!(num(r, "peak_flow_Lpmin") > 0.0 && num(r, "peak_power_W") > 0.0);
     }
-    // Twice the pressure, bore ÷ √2.
     let v20 = json(&exoforge(&[
         "hydraulic",
         "--motion",
@@ -103,11 +105,22 @@ fn summary_sizes_the_bore_to_the_supply_pressure() {
         "--format",
         "json",
     ]));
-    let (b10, b20) = (
-        num(row(&v, "knee"), "bore_mm"),
-        num(row(&v20, "knee"), "bore_mm"),
-    );
-    assert!((b10 / b20 - 2f64.sqrt()).abs() < 1e-9, "{b10} {b20}");
+    // Twice the pressure: the force bore ÷ √2, unless the rod for buckling (the same at both
+    // pressures: same push, same length) then sets it, at a pressure below the supply.
+    for j in ["hip", "knee", "ankle"] {
+        let (b10, b20) = (num(row(&v, j), "bore_mm"), num(row(&v20, j), "bore_mm"));
+        let p20 = num(row(&v20, j), "peak_pressure_MPa");
+        if (num(row(&v, j), "peak_pressure_MPa") - 10.0).abs() < 1e-6 {
+            assert!(b20 >= b10 / 2f64.sqrt() - 1e-9, "{j}: {b10} {b20}");
+            assert!(
+                (b10 / b20 - 2f64.sqrt()).abs() < 1e-9 || p20 < 20.0 - 1e-6,
+                "{j}: {b10} {b20} {p20}"
+            );
+        } else {
+            // Buckling-bound at 10 MPa: the same rod at 20 MPa.
+            assert!((b10 - b20).abs() < 1e-9, "{j}: {b10} {b20}");
+        }
+    }
 }
 
 #[test]
@@ -235,11 +248,20 @@ fn bad_input_exits_2_with_a_clear_message() {
         &["hydraulic", "--geometry", g.path().to_str().unwrap()],
         "zero or negative length",
     );
-    // Stroke + dead length longer than the pins' shortest distance: negative body length.
+    // Stroke + dead length longer than the pins' shortest distance: the design fails its fit
+    // check (a result about the design, not a bad input).
     let g = geometry("[[cylinder]]\njoint = \"knee\"\nstroke_mm = 150.0\ndead_length_mm = 80.0\n");
-    fails_with(
-        &["hydraulic", "--geometry", g.path().to_str().unwrap()],
-        "negative length",
+    let v = json(&exoforge(&[
+        "hydraulic",
+        "--geometry",
+        g.path().to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    let checks = row(&v, "knee")["checks"].as_str().unwrap().to_string();
+    assert!(
+        checks.contains("FAIL") && checks.contains("negative length"),
+        "{checks}"
     );
     let g = geometry("bore_m = 0.02\n");
     fails_with(
@@ -335,4 +357,90 @@ fn catalog_cylinders_are_chosen_when_they_deliver() {
         assert_eq!(bore, smallest, "{j}: need {need} mm");
         assert!(num(r, "peak_pressure_MPa") <= 8.0 + 1e-9);
     }
+}
+
+/// Issue 12: the example knee cylinder (100 mm stroke, 155 mm retracted, 50 mm dead length)
+/// over the knee's full 0–110° range needs 108.7 mm of stroke and a shorter body: both checks
+/// fail (over the walking motion alone it fits, which is what used to be checked).
+#[test]
+fn a_stroke_shorter_than_the_range_of_motion_fails() {
+    let text = std::fs::read_to_string(repo("data/examples/hydraulic_leg.toml"))
+        .unwrap()
+        .replace("knee = [0.0, 75.0]", "knee = [0.0, 110.0]")
+        .replace("retracted_length_mm = 150.0", "retracted_length_mm = 155.0");
+    let g = geometry(&text);
+    let v = json(&exoforge(&[
+        "hydraulic",
+        "--geometry",
+        g.path().to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    let knee = row(&v, "knee");
+    assert!((num(knee, "stroke_rom_mm") - 108.65).abs() < 0.05, "{knee}");
+    assert!(num(knee, "stroke_motion_mm") < 100.0);
+    let checks = knee["checks"].as_str().unwrap();
+    assert!(checks.contains("FAIL stroke does not fit"), "{checks}");
+    assert!(checks.contains("negative length"), "{checks}");
+    // The bundled example (knee stop at 75°, 150 mm retracted) fits.
+    let v = json(&exoforge(&[
+        "hydraulic",
+        "--geometry",
+        repo("data/examples/hydraulic_leg.toml").to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    let checks = row(&v, "knee")["checks"].as_str().unwrap().to_string();
+    assert!(
+        checks.contains("stroke fits") && !checks.contains("FAIL"),
+        "{checks}"
+    );
+}
+
+/// Every sized rod carries its peak push force without buckling (Euler, pinned–pinned, S = 3.5),
+/// and a rod that is too slender fails the check.
+#[test]
+fn rods_are_checked_and_sized_against_euler_buckling() {
+    let admissible = |checks: &str| -> (f64, f64) {
+        let s = checks.split("push ").nth(1).unwrap();
+        let push: f64 = s.split(" N").next().unwrap().parse().unwrap();
+        let rest = s.split(" N ").nth(1).unwrap();
+        let limit: f64 = rest
+            .trim_start_matches(|c: char| !c.is_ascii_digit())
+            .split(" N")
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        (push, limit)
+    };
+    let v = json(&exoforge(&["hydraulic", "--format", "json"]));
+    for j in ["hip", "knee", "ankle"] {
+        let checks = row(&v, j)["checks"].as_str().unwrap().to_string();
+        assert!(checks.contains("rod buckling ok"), "{j}: {checks}");
+        let (push, limit) = admissible(&checks);
+        assert!(push <= limit, "{j}: {checks}");
+    }
+    // A 4 mm rod on the knee: I = π·0.004⁴/64 = 1.2566e-11 m⁴ over ≈ 0.25 m: ≈ 120 N admissible.
+    let text = std::fs::read_to_string(repo("data/examples/hydraulic_leg.toml"))
+        .unwrap()
+        .replace("rod_mm = 10.0", "rod_mm = 4.0");
+    let g = geometry(&text);
+    let v = json(&exoforge(&[
+        "hydraulic",
+        "--geometry",
+        g.path().to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    let checks = row(&v, "knee")["checks"].as_str().unwrap().to_string();
+    assert!(checks.contains("FAIL rod buckling"), "{checks}");
+    let (_, limit) = admissible(checks.split("FAIL rod buckling").nth(1).unwrap());
+    let expected = std::f64::consts::PI.powi(2) * 210e9 * std::f64::consts::PI * 0.004f64.powi(4)
+        / 64.0
+        / (0.25f64.powi(2) * 3.5);
+    assert!(
+        (limit / expected - 1.0).abs() < 0.01,
+        "{limit} vs {expected}"
+    );
 }

@@ -24,6 +24,8 @@ pub struct GeometryFile {
     pub pressure_loss_fraction: Option<f64>,
     pub rod_to_bore_ratio: Option<f64>,
     pub min_moment_arm_mm: Option<f64>,
+    /// Safety factor on the rods' Euler buckling load (default 3.5).
+    pub buckling_safety_factor: Option<f64>,
     /// The bundled layout's parameters (fractions of the segment lengths) to change.
     pub layout: Option<LayoutFile>,
     /// Joint ranges of motion (deg) for the full-range stroke, e.g. knee = [0, 120].
@@ -69,6 +71,9 @@ pub struct CylinderFile {
     pub retracted_length_mm: Option<f64>,
     /// Retracted length minus stroke (end caps, piston, glands), for the fit check.
     pub dead_length_mm: Option<f64>,
+    /// How its ends are held, for the rod's buckling check: "pinned-pinned" (default),
+    /// "fixed-pinned", "fixed-fixed" or "fixed-free".
+    pub end_condition: Option<String>,
 }
 
 /// `[[rotary]]`: a rotary vane motor on a joint.

@@ -7,8 +7,10 @@
 use crate::error::StudyError;
 use exoforge_catalog::Catalog;
 use exoforge_core::hydraulics::cylinder::{
-    check_body, minimum_bore_m, range_of_motion, sample, stroke_margin_m, summarize,
-    CylinderSample, CylinderSize, CylinderSummary, PressureOptions,
+    admissible_buckling_load_n, check_body, minimum_bore_m, minimum_rod_for_buckling_m,
+    range_of_motion, sample, stroke_margin_m, summarize, CylinderSample, CylinderSize,
+    CylinderSummary, EndCondition, PressureOptions, DEFAULT_BUCKLING_SAFETY_FACTOR,
+    STEEL_YOUNGS_MODULUS_PA,
 };
 use exoforge_core::hydraulics::geometry::{Attachment, CylinderMount, ResolvedMount};
 use exoforge_core::hydraulics::rotary::RotaryActuator;
@@ -60,6 +62,7 @@ enum Actuator {
         stroke_m: Option<f64>,
         retracted_m: Option<f64>,
         dead_m: Option<f64>,
+        end: EndCondition,
     },
     Rotary {
         joint: usize,
@@ -107,6 +110,7 @@ fn actuators(chain: &SagittalChain, file: &GeometryFile) -> Result<Vec<Actuator>
             stroke_m: None,
             retracted_m: None,
             dead_m: None,
+            end: EndCondition::PinnedPinned,
         });
     }
     cyl_files.sort_by_key(|c| joint_index(&c.joint).unwrap_or(usize::MAX));
@@ -146,7 +150,20 @@ fn actuators(chain: &SagittalChain, file: &GeometryFile) -> Result<Vec<Actuator>
                 )))
             }
         };
+        let end = match c.end_condition.as_deref().unwrap_or("pinned-pinned") {
+            "pinned-pinned" => EndCondition::PinnedPinned,
+            "fixed-pinned" => EndCondition::FixedPinned,
+            "fixed-fixed" => EndCondition::FixedFixed,
+            "fixed-free" => EndCondition::FixedFree,
+            other => {
+                return Err(StudyError::input(format!(
+                    "cylinder '{}': end_condition = '{other}'; allowed: pinned-pinned, fixed-pinned, fixed-fixed, fixed-free",
+                    mount.name
+                )))
+            }
+        };
         out.push(Actuator::Cylinder {
+            end,
             mount: ResolvedMount::new(chain, &mount).map_err(hyd)?,
             given,
             stroke_m: mm("stroke_mm", c.stroke_mm)?,
@@ -307,6 +324,15 @@ pub fn evaluate_leg(
         }
         None => DEFAULT_MIN_ARM_M,
     };
+    if let Some(x) = file.buckling_safety_factor {
+        if !(x.is_finite() && (1.0..=20.0).contains(&x)) {
+            return Err(StudyError::input(format!(
+                "{}buckling_safety_factor = {x}: allowed 1 to 20 (Hänchen recommends 3 … 5)",
+                path.as_ref()
+                    .map_or(String::new(), |p| format!("{}: ", p.display()))
+            )));
+        }
+    }
     if tau.len() != q.len() || qd.len() != q.len() {
         return Err(StudyError::internal(
             "torque and kinematics sample counts differ",
@@ -350,7 +376,7 @@ pub fn evaluate_leg(
         catalog.rotaries.len()
     ));
     notes.push(format!(
-        "checks: line of action ≥ {:.1} mm from the joint over the motion and the range of motion, stroke fits, pressure ≤ supply; stroke_rom over the joint's range with the other joints at 0 (default ranges hip −20…90°, knee 0…110°, ankle −30…20°; range_of_motion_deg in the geometry file)",
+        "checks: line of action ≥ {:.1} mm from the joint over the motion and the range of motion, stroke fits the motion and the range of motion, rod buckling (Euler, S = 3.5 unless buckling_safety_factor), pressure ≤ supply; stroke_rom over the joint's range (a cylinder spans one joint: the others do not change its length) (default ranges hip −20…90°, knee 0…110°, ankle −30…20°; range_of_motion_deg in the geometry file)",
         min_arm_m * 1000.0
     ));
     for j in &results {
@@ -377,6 +403,9 @@ fn evaluate(
     catalog: &CatalogParts,
 ) -> Result<JointResult, StudyError> {
     let p_eff = options.effective_pa();
+    let buckling_safety_factor = file
+        .buckling_safety_factor
+        .unwrap_or(DEFAULT_BUCKLING_SAFETY_FACTOR);
     match act {
         Actuator::Rotary { joint, name, given } => {
             let peak_torque_nm = tau.iter().map(|t| t[*joint].abs()).fold(0.0, f64::max);
@@ -452,6 +481,7 @@ fn evaluate(
             stroke_m,
             retracted_m,
             dead_m,
+            end,
         } => {
             let j = mount.joint;
             let name = mount.mount.name.clone();
@@ -489,12 +519,42 @@ fn evaluate(
             } else {
                 checks.push(format!("moment arm ≥ {:.1} mm", min_arm * 1000.0));
             }
-            let needed_bore = minimum_bore_m(&summary, options, rod_ratio).map_err(hyd)?;
+            // The cylinder must reach every length of the motion and of the joint's range.
+            let (shortest_m, longest_m) = (
+                summary.min_length_m.min(rom.0),
+                summary.max_length_m.max(rom.1),
+            );
+            let span_m = longest_m - shortest_m;
+            // Euler buckling at the longest pin-to-pin length the rod can reach.
+            let extended_m = match (retracted_m, stroke_m) {
+                (Some(r), Some(s)) => r + s,
+                _ => longest_m,
+            };
+            let buckling_n = |sz: &CylinderSize| {
+                admissible_buckling_load_n(
+                    sz.rod_m,
+                    extended_m,
+                    *end,
+                    buckling_safety_factor,
+                    STEEL_YOUNGS_MODULUS_PA,
+                )
+            };
+            let needed_bore = minimum_bore_m(&summary, options, rod_ratio)
+                .map_err(hyd)?
+                .max(
+                    minimum_rod_for_buckling_m(
+                        summary.peak_force_push_n,
+                        extended_m,
+                        *end,
+                        buckling_safety_factor,
+                        STEEL_YOUNGS_MODULUS_PA,
+                    ) / rod_ratio,
+                );
             let (size, source) = match given {
                 Some(g) => (Some(*g), "given".to_string()),
                 None if !needed_bore.is_finite() => (None, "none (moment arm 0)".to_string()),
                 None => {
-                    let stroke_need = summary.stroke_m;
+                    let stroke_need = span_m;
                     let best = catalog
                         .cylinders
                         .iter()
@@ -503,7 +563,8 @@ fn evaluate(
                             let p_ok = c.max_pressure.is_none_or(|p| p.si() >= options.supply_pa);
                             let s_ok = c.stroke.is_none_or(|s| s.si() >= stroke_need);
                             let f_ok = size.extension_force_n(p_eff) >= summary.peak_force_push_n
-                                && size.retraction_force_n(p_eff) >= summary.peak_force_pull_n;
+                                && size.retraction_force_n(p_eff) >= summary.peak_force_pull_n
+                                && buckling_n(&size) >= summary.peak_force_push_n;
                             (p_ok && s_ok && f_ok).then_some((c, size))
                         })
                         .min_by(|a, b| a.1.bore_m.total_cmp(&b.1.bore_m));
@@ -533,16 +594,13 @@ fn evaluate(
             let summary = summarize(&samples);
             if let Some(stroke) = stroke_m {
                 if let Some(dead) = dead_m {
-                    check_body(&name, summary.min_length_m, *stroke, *dead).map_err(hyd)?;
+                    if let Err(e) = check_body(&name, shortest_m, *stroke, *dead) {
+                        checks.push(format!("FAIL {e}"));
+                    }
                 }
                 match retracted_m {
                     Some(ret) => {
-                        let margin = stroke_margin_m(
-                            *ret,
-                            *stroke,
-                            summary.min_length_m,
-                            summary.max_length_m,
-                        );
+                        let margin = stroke_margin_m(*ret, *stroke, shortest_m, longest_m);
                         checks.push(if margin >= 0.0 {
                             format!("stroke fits (margin {:.1} mm)", margin * 1000.0)
                         } else {
@@ -552,22 +610,38 @@ fn evaluate(
                             )
                         });
                     }
-                    None => checks.push(if *stroke >= summary.stroke_m {
+                    None => checks.push(if *stroke >= span_m {
                         format!(
-                            "stroke {:.1} mm ≥ needed {:.1} mm",
+                            "stroke {:.1} mm ≥ needed {:.1} mm (motion and range of motion)",
                             stroke * 1000.0,
-                            summary.stroke_m * 1000.0
+                            span_m * 1000.0
                         )
                     } else {
                         format!(
-                            "FAIL stroke {:.1} mm < needed {:.1} mm",
+                            "FAIL stroke {:.1} mm < needed {:.1} mm (motion and range of motion)",
                             stroke * 1000.0,
-                            summary.stroke_m * 1000.0
+                            span_m * 1000.0
                         )
                     }),
                 }
             } else if let Some(dead) = dead_m {
-                check_body(&name, summary.min_length_m, summary.stroke_m, *dead).map_err(hyd)?;
+                if let Err(e) = check_body(&name, shortest_m, span_m, *dead) {
+                    checks.push(format!("FAIL {e}"));
+                }
+            }
+            if let Some(sz) = size {
+                let admissible_n = buckling_n(&sz);
+                checks.push(if summary.peak_force_push_n <= admissible_n * (1.0 + 1e-9) {
+                    format!(
+                        "rod buckling ok (push {:.0} N ≤ {:.0} N: Euler, {:?}, {:.0} mm extended, S = {buckling_safety_factor})",
+                        summary.peak_force_push_n, admissible_n, end, extended_m * 1000.0
+                    )
+                } else {
+                    format!(
+                        "FAIL rod buckling: push {:.0} N > admissible {:.0} N (Euler, {:?}, {:.0} mm extended, S = {buckling_safety_factor})",
+                        summary.peak_force_push_n, admissible_n, end, extended_m * 1000.0
+                    )
+                });
             }
             if size.is_some() {
                 checks.push(

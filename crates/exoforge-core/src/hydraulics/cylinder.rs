@@ -252,6 +252,66 @@ pub fn stroke_margin_m(retracted_length_m: f64, stroke_m: f64, min_m: f64, max_m
     (min_m - retracted_length_m).min(retracted_length_m + stroke_m - max_m)
 }
 
+/// Young's modulus of steel piston rods (Pa): 210 000 N/mm² (Hänchen Hydraulik, technical
+/// information, "Buckling"; haenchen-hydraulic.com).
+pub const STEEL_YOUNGS_MODULUS_PA: f64 = 210e9;
+/// Safety factor on the Euler load: Hänchen gives S = 3 … 5; the middle of the range.
+pub const DEFAULT_BUCKLING_SAFETY_FACTOR: f64 = 3.5;
+
+/// How the cylinder's two ends are held: Euler's cases with the buckling-length factor K
+/// (L_k = K·L): both pinned (clevis or trunnion at both ends: exoskeleton cylinders) 1, fixed
+/// and pinned 0.7, both fixed 0.5, fixed and free 2.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndCondition {
+    PinnedPinned,
+    FixedPinned,
+    FixedFixed,
+    FixedFree,
+}
+
+impl EndCondition {
+    /// K of L_k = K·L.
+    pub fn length_factor(self) -> f64 {
+        match self {
+            EndCondition::PinnedPinned => 1.0,
+            EndCondition::FixedPinned => 0.7,
+            EndCondition::FixedFixed => 0.5,
+            EndCondition::FixedFree => 2.0,
+        }
+    }
+}
+
+/// Smallest piston rod (m) whose admissible buckling load
+/// ([`admissible_buckling_load_n`]) carries `push_n`: d = (64·F·S·(K·L)² / (π³·E))^¼.
+pub fn minimum_rod_for_buckling_m(
+    push_n: f64,
+    length_m: f64,
+    end: EndCondition,
+    safety_factor: f64,
+    youngs_modulus_pa: f64,
+) -> f64 {
+    let buckling_length_m = end.length_factor() * length_m;
+    (64.0 * push_n * safety_factor * buckling_length_m * buckling_length_m
+        / (PI.powi(3) * youngs_modulus_pa))
+        .powf(0.25)
+}
+
+/// Admissible push force (N) of a piston rod of diameter `rod_m` over pin-to-pin length
+/// `length_m` (the cylinder fully extended, taken as a rod of the piston rod's section: the
+/// conservative reading of Hänchen's method): F_k = π²·E·I / ((K·L)²·S), I = π·d⁴/64.
+pub fn admissible_buckling_load_n(
+    rod_m: f64,
+    length_m: f64,
+    end: EndCondition,
+    safety_factor: f64,
+    youngs_modulus_pa: f64,
+) -> f64 {
+    let second_moment_m4 = PI * rod_m.powi(4) / 64.0;
+    let buckling_length_m = end.length_factor() * length_m;
+    PI * PI * youngs_modulus_pa * second_moment_m4
+        / (buckling_length_m * buckling_length_m * safety_factor)
+}
+
 /// Checks that a cylinder body fits: the shortest pin-to-pin length must hold the stroke and
 /// the dead length (a single-rod cylinder retracted is at least stroke + dead length long).
 pub fn check_body(
@@ -272,4 +332,31 @@ pub fn check_body(
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// By hand: a 10 mm steel rod over 0.26 m, both ends pinned, S = 3.5:
+    /// I = π·0.01⁴/64 = 4.9087e-10 m⁴; π²·210e9·I / 0.26² = 15 050 N; / 3.5 = 4 300 N.
+    #[test]
+    fn euler_buckling_load_matches_the_hand_computation() {
+        let i = PI * 0.01f64.powi(4) / 64.0;
+        assert!((i - 4.908_738_521e-10).abs() < 1e-18);
+        let euler = PI * PI * 210e9 * i / (0.26 * 0.26);
+        assert!((euler - 15_050.0).abs() < 10.0, "{euler}");
+        let f = admissible_buckling_load_n(0.01, 0.26, EndCondition::PinnedPinned, 3.5, 210e9);
+        assert!((f - euler / 3.5).abs() < 1e-9);
+        // Fixed–free: twice the length, a quarter of the load; fixed–fixed: four times.
+        let free = admissible_buckling_load_n(0.01, 0.26, EndCondition::FixedFree, 3.5, 210e9);
+        let fixed = admissible_buckling_load_n(0.01, 0.26, EndCondition::FixedFixed, 3.5, 210e9);
+        assert!((free - f / 4.0).abs() < 1e-9 && (fixed - 4.0 * f).abs() < 1e-9);
+        // The minimum rod for a load is the inverse.
+        let d = minimum_rod_for_buckling_m(f, 0.26, EndCondition::PinnedPinned, 3.5, 210e9);
+        assert!((d - 0.01).abs() < 1e-12, "{d}");
+        // d⁴: twice the rod, sixteen times the load.
+        let thick = admissible_buckling_load_n(0.02, 0.26, EndCondition::PinnedPinned, 3.5, 210e9);
+        assert!((thick / f - 16.0).abs() < 1e-12);
+    }
 }

@@ -3,6 +3,7 @@
 //! gear-ratio study, and the mass-feedback loop (the chosen actuators on the model, torques
 //! recomputed, until the choice is stable). docs/design.md.
 
+pub mod compare;
 mod model;
 pub mod paper;
 mod parts;

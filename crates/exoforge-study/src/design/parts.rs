@@ -165,12 +165,17 @@ impl Parts {
 
     /// The derived (not sourced) figures of candidate `c`'s parts, each with its rule.
     pub fn derived_figures(&self, c: &Candidate) -> Vec<String> {
-        let mut out: Vec<String> = self.motors[c.motor]
+        self.derived_figures_of(c.motor, c.gearbox)
+    }
+
+    /// The derived figures of motor `motor` and gearbox `gearbox` (indices), each with its rule.
+    pub fn derived_figures_of(&self, motor: usize, gearbox: Option<usize>) -> Vec<String> {
+        let mut out: Vec<String> = self.motors[motor]
             .derived_fields()
             .iter()
-            .map(|d| format!("{} {d}", self.motors[c.motor].part))
+            .map(|d| format!("{} {d}", self.motors[motor].part))
             .collect();
-        if let Some(g) = c.gearbox {
+        if let Some(g) = gearbox {
             out.extend(
                 self.gearboxes[g]
                     .derived_fields()

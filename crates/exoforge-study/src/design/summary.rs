@@ -182,7 +182,8 @@ fn technology(run: &DesignRun, c: &Candidate) -> String {
     }
 }
 
-fn failing(e: &Evaluation) -> Vec<FailingCheck> {
+/// The checks `e` fails or cannot judge, with their figures.
+pub fn failing(e: &Evaluation) -> Vec<FailingCheck> {
     e.checks
         .iter()
         .filter_map(|c| {
