@@ -10,6 +10,13 @@ fn readme_examples_run() {
         &["design"],
         &["design", "--config", "data/examples/design.toml"],
         &[
+            "design",
+            "--compare",
+            "500269@kavalieros2022+CSG-20-160",
+            "--compare",
+            "323772@maxon-2006+CSG-20-160",
+        ],
+        &[
             "subject",
             "--sex",
             "male",
