@@ -19,6 +19,7 @@ use exoforge_study::core::sizing::{
     RotorInertiaPolicy,
 };
 use exoforge_study::design::compare::Comparison;
+use exoforge_study::design::sensitivity::Sensitivity;
 use exoforge_study::design::summary::{
     failing as summary_failing, FailingCheck, PractitionerSummary,
 };
@@ -72,6 +73,10 @@ pub struct DesignArgs {
     /// 'MOTOR' for an integrated actuator; catalog keys). Repeatable.
     #[arg(long, value_name = "DESIGN")]
     pub compare: Vec<String>,
+    /// The chosen design's margins across wearers (P5–P95 stature and mass of the sex) and,
+    /// for motions without measured ground reactions, cadences: which check binds where.
+    #[arg(long)]
+    pub sensitivity: bool,
     #[arg(long, value_enum, default_value = "exoforge")]
     pub method: DesignMethod,
     /// Rank by mass (default), price or margin (overrides the config).
@@ -270,6 +275,20 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
             "--explain prints one candidate's checks; --report writes the design's report: give one of them",
         ));
     }
+    if [
+        args.explain.is_some(),
+        !args.compare.is_empty(),
+        args.sensitivity,
+    ]
+    .iter()
+    .filter(|x| **x)
+    .count()
+        > 1
+    {
+        return Err(CliError::input(
+            "--explain, --compare and --sensitivity are separate views of a design: give one of them",
+        ));
+    }
     if args.explain.is_some() && !args.compare.is_empty() {
         return Err(CliError::input(
             "--explain prints one candidate's checks; --compare checks whole designs side by side: give one of them",
@@ -278,6 +297,10 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
     let d = execute(args)?;
     if let Some(part) = &args.explain {
         return explain(&d, part);
+    }
+    if args.sensitivity {
+        let s = d.sensitivity(&config(args)?, args.config.as_deref())?;
+        return Ok(sensitivity_report(&d, &s));
     }
     if !args.compare.is_empty() {
         let comparisons = args
@@ -631,6 +654,59 @@ fn compare_report(d: &DesignRun, comparisons: &[Comparison]) -> Report {
     r.metadata.insert(
         "comparisons".into(),
         serde_json::to_value(comparisons).unwrap_or(Value::Null),
+    );
+    r
+}
+
+/// The chosen design across wearers and cadences.
+fn sensitivity_report(d: &DesignRun, s: &Sensitivity) -> Report {
+    let columns = [
+        "variant",
+        "stature_m",
+        "mass_kg",
+        "duration_ratio",
+        "joint",
+        "peak_torque_Nm",
+        "peak_speed_radps",
+        "passed",
+        "min_margin",
+        "binding_check",
+        "failing_checks",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut r = Report::new(
+        format!(
+            "Sensitivity of the chosen design ({}): {} on {}",
+            s.sex,
+            d.model.exo.name,
+            d.model.prepared.motion.motion().name
+        ),
+        columns,
+    );
+    for n in &s.notes {
+        r.note(n.clone());
+    }
+    r.note("each variant: the chosen drives fixed, with their own mass on the model; the same checks as the design");
+    for row in &s.rows {
+        r.push(vec![
+            row.variant.clone().into(),
+            row.stature_m.into(),
+            row.mass_kg.into(),
+            row.duration_ratio.into(),
+            row.joint.clone().into(),
+            row.peak_torque_nm.into(),
+            row.peak_speed_radps.into(),
+            Cell::from(yes_no(row.passed)),
+            Some(row.min_margin).filter(|m| m.is_finite()).into(),
+            row.binding_check
+                .map_or(Cell::Empty, |c| Cell::from(c.to_string())),
+            failing_text(&row.failing).into(),
+        ]);
+    }
+    r.metadata.insert(
+        "sensitivity".into(),
+        serde_json::to_value(s).unwrap_or(Value::Null),
     );
     r
 }

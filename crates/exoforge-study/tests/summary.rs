@@ -115,3 +115,82 @@ fn a_heavy_wearer_on_three_joints_gets_a_design_or_the_closest_candidates() {
         }
     }
 }
+
+/// Sensitivity: the P50 variant of a design made for a P50 man reproduces the design's own final
+/// margins (the same person, the same fixed drives); requirements grow with size; a motion
+/// without measured ground reactions is replayed at other cadences with speeds × 1/ratio.
+#[test]
+fn sensitivity_reproduces_the_design_and_scales_with_size_and_cadence() {
+    let person = PersonFile {
+        sex: Some("male".into()),
+        stature_m: Some(1.738),
+        mass_kg: Some(85.0),
+        ..Default::default()
+    };
+    let cfg = DesignFile {
+        person: Some(person),
+        ..Default::default()
+    };
+    let d = run(&cfg);
+    let s = d.sensitivity(&cfg, None).unwrap();
+    let finals = d.final_evaluations();
+    let p50: Vec<_> = s
+        .rows
+        .iter()
+        .filter(|r| r.variant == "P50 stature and mass")
+        .collect();
+    // One row per joint with a chosen drive.
+    let chosen = d.outcome.design.iter().filter(|c| c.is_some()).count();
+    assert!(chosen > 0);
+    assert_eq!(p50.len(), chosen);
+    for r in &p50 {
+        // NHANES male P50: 1.738 m, 85.0 kg (the design's own person).
+        assert!((r.stature_m - 1.738).abs() < 1e-9 && (r.mass_kg - 85.0).abs() < 1e-9);
+        let k = d
+            .model
+            .joints
+            .iter()
+            .position(|j| j.name == r.joint)
+            .unwrap();
+        let e = finals[k].unwrap();
+        assert!(
+            (r.min_margin - e.min_margin()).abs() < 1e-9,
+            "{}: {} {}",
+            r.joint,
+            r.min_margin,
+            e.min_margin()
+        );
+    }
+    let peak = |variant: &str, joint: &str| {
+        s.rows
+            .iter()
+            .find(|r| r.variant == variant && r.joint == joint)
+            .unwrap()
+            .peak_torque_nm
+    };
+    for r in &p50 {
+        let j = r.joint.as_str();
+        assert!(peak("P5 stature and mass", j) < peak("P50 stature and mass", j));
+        assert!(peak("P50 stature and mass", j) < peak("P95 stature and mass", j));
+    }
+    // The measured ground reaction fixes the cadence: no cadence variants.
+    assert!(s.rows.iter().all(|r| r.duration_ratio == 1.0));
+
+    let cfg = DesignFile {
+        motion: Some("winter-walking-angles".into()),
+        ..Default::default()
+    };
+    let d = run(&cfg);
+    let s = d.sensitivity(&cfg, None).unwrap();
+    let joint = &s.rows.first().expect("a chosen drive").joint;
+    let speed = |variant: &str| {
+        s.rows
+            .iter()
+            .find(|r| r.variant == variant && r.joint == *joint)
+            .unwrap()
+            .peak_speed_radps
+    };
+    let base = speed("P50 stature and mass");
+    assert!((speed("P50, stride × 0.8") - base / 0.8).abs() < 1e-9 * base);
+    assert!((speed("P50, stride × 1.25") - base / 1.25).abs() < 1e-9 * base);
+}

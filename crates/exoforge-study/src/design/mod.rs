@@ -7,6 +7,7 @@ pub mod compare;
 mod model;
 pub mod paper;
 mod parts;
+pub mod sensitivity;
 pub mod summary;
 
 pub use model::{DesignJoint, DesignModel, Torques, DEFAULT_HOLD_DEG, DEFAULT_HOLD_SUPPORT_SHARE};
