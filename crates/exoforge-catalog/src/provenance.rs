@@ -246,6 +246,10 @@ pub trait Provenance: Sized {
     }
 }
 
+/// Columns that define what a part is rather than how it performs: a row whose such column is
+/// only derived is left out under a strict policy (not shown without it).
+pub const STRUCTURAL_FIELDS: &[&str] = &["integrated_ratio"];
+
 /// Which data a design may use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct DataPolicy {
@@ -272,6 +276,15 @@ impl DataPolicy {
     /// its derived figures under a strict policy).
     pub fn admit<P: Provenance + Clone>(&self, part: &P) -> Option<P> {
         if part.identity_uncertain() && !self.allow_identity_uncertain {
+            return None;
+        }
+        // A derived figure that says what the part is (an integrated gear's ratio) cannot be
+        // dropped: without it the row would become another part (a bare motor).
+        if !self.use_derived
+            && STRUCTURAL_FIELDS
+                .iter()
+                .any(|f| part.derived().0.contains_key(*f))
+        {
             return None;
         }
         if self.use_derived {

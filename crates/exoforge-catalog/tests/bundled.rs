@@ -1116,3 +1116,30 @@ fn a_users_derived_figures_are_validated() {
         .rotor_inertia
         .is_none());
 }
+
+/// An integrated actuator whose gear ratio is only derived (the product of the source's stage
+/// ratios) is left out under the strict policy — not shown as a bare motor that needs a gearbox.
+#[test]
+fn a_derived_integrated_ratio_leaves_the_actuator_out_under_the_strict_policy() {
+    let (_d, cat) = catalog();
+    let motors = cat.motors(None).unwrap();
+    let derived: Vec<_> = motors
+        .iter()
+        .filter(|m| m.derived.0.contains_key("integrated_ratio"))
+        .collect();
+    assert!(!derived.is_empty());
+    for m in derived {
+        assert!(DataPolicy::STRICT.admit(m).is_none(), "{}", m.part);
+        let kept = DataPolicy::DEFAULT.admit(m).unwrap();
+        assert!(kept.integrated_ratio.is_some_and(|n| n > 1.0), "{}", m.part);
+    }
+    // A sourced integrated ratio stays under the strict policy.
+    let sourced = motors
+        .iter()
+        .find(|m| m.integrated_ratio.is_some() && !m.derived.0.contains_key("integrated_ratio"))
+        .unwrap();
+    assert_eq!(
+        DataPolicy::STRICT.admit(sourced).unwrap().integrated_ratio,
+        sourced.integrated_ratio
+    );
+}
