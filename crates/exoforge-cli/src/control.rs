@@ -16,7 +16,7 @@ use exoforge_study::core::control::fit::{
     bandwidths as fit_bandwidths, fit as fit_plant, PlantParameters,
 };
 use exoforge_study::core::control::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
-use exoforge_study::core::control::metrics::{gravity_residual, GravityResidual, JointMetrics};
+use exoforge_study::core::control::metrics::{GravityResidual, JointMetrics};
 use exoforge_study::core::control::sim::CHANNELS;
 use exoforge_study::core::control::ControlError;
 use serde_json::{json, Value};
@@ -110,15 +110,11 @@ fn input(e: ControlError) -> CliError {
 }
 
 fn read_config(path: &Path) -> Result<ControlConfig, CliError> {
-    let text = exoforge_study::io::input::read_text(path)
-        .map_err(|e| CliError::input(format!("--config {e}")))?;
-    toml::from_str(&text).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+    Ok(exoforge_study::control::read_config(path)?)
 }
 
 fn load(path: &Path, force: bool) -> Result<Scenario, CliError> {
-    read_config(path)?
-        .build(force)
-        .map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+    Ok(exoforge_study::control::load_scenario(path, force)?)
 }
 
 fn fit(args: &FitArgs) -> Result<Report, CliError> {
@@ -254,16 +250,6 @@ const PAPER_SIM_TABLE_V: [(&str, [[f64; 4]; 2]); 5] = [
 /// "From joint" of Table V, Sim columns (slow, fast).
 const PAPER_COUPLING_FROM: [[u8; 4]; 2] = [[3, 3, 2, 1], [3, 3, 2, 2]];
 
-/// RMS of the torque on the joint (N·m) over a run, per actuated joint.
-fn rms_joint_torque(run: &ExperimentRun) -> Vec<f64> {
-    (0..run.log.data.len())
-        .map(|j| {
-            let v = run.log.channel(j, 5);
-            (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
-        })
-        .collect()
-}
-
 fn metric_rows(m: &JointMetrics) -> [(&'static str, Cell); 6] {
     [
         ("tracking_error_mrad", (1e3 * m.tracking_error_rad).into()),
@@ -286,32 +272,14 @@ fn metric_rows(m: &JointMetrics) -> [(&'static str, Cell); 6] {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
-    let scenario = load(&args.config, args.force)?;
+    let exoforge_study::control::ControlRun {
+        scenario,
+        runs,
+        rms_joint_torque_nm: rms,
+        rms_joint_torque_without_support_nm: rms_unsupported,
+        gravity,
+    } = exoforge_study::control::simulate(&args.config, args.experiment.as_deref(), args.force)?;
     let sim = &scenario.simulator;
-    let indices: Vec<usize> = match &args.experiment {
-        Some(name) => vec![scenario
-            .experiments
-            .iter()
-            .position(|e| &e.name == name)
-            .ok_or_else(|| {
-                CliError::input(format!(
-                    "--experiment {name}: unknown; the file has: {}",
-                    scenario
-                        .experiments
-                        .iter()
-                        .map(|e| e.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ))
-            })?],
-        None => (0..scenario.experiments.len()).collect(),
-    };
-    if indices.is_empty() {
-        return Err(CliError::input(format!(
-            "{}: no [[experiment]] to simulate",
-            args.config.display()
-        )));
-    }
     let every = match args.series_interval_s {
         None => 1,
         Some(s) if s.is_finite() && s > 0.0 => {
@@ -322,31 +290,6 @@ fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
                 "--series-interval-s {s}; allowed: a positive interval (s)"
             )))
         }
-    };
-    // Every sample is recorded (the metrics need them); the series is thinned when printed.
-    let runs: Vec<ExperimentRun> = indices
-        .iter()
-        .map(|&i| scenario.run_experiment(i, 1))
-        .collect::<Result<_, _>>()
-        .map_err(input)?;
-    let rms: Vec<Vec<f64>> = runs.iter().map(rms_joint_torque).collect();
-    // With a weight support on a moving body: the same runs without it, for the relief.
-    let rms_unsupported: Option<Vec<Vec<f64>>> = if sim.has_support() {
-        let mut bare = scenario.clone();
-        bare.simulator = sim.without_support();
-        Some(
-            indices
-                .iter()
-                .map(|&i| bare.run_experiment(i, 1).map(|r| rms_joint_torque(&r)))
-                .collect::<Result<_, _>>()
-                .map_err(input)?,
-        )
-    } else {
-        None
-    };
-    let gravity = match &scenario.gravity_check {
-        Some((poses, hold)) => Some(gravity_residual(sim, poses, *hold).map_err(input)?),
-        None => None,
     };
     let joints: Vec<String> = sim.joints().iter().map(|j| j.name.clone()).collect();
     // The paper's simulated Table V next to a four-joint scenario's slow and fast runs.

@@ -12,6 +12,7 @@
 #![forbid(unsafe_code)]
 
 pub mod catalog;
+pub mod control;
 pub mod design;
 pub mod error;
 pub mod exoskeleton;

@@ -1,0 +1,117 @@
+//! The control simulation of a scenario file (`control simulate`, the web page, Python): the
+//! file read and built once ([`exoforge_core::control::config`]), its cycloid experiments run,
+//! the RMS torque on each joint, the same runs without the weight support where the scenario
+//! has one (the support's relief), and the gravity-compensation residual. docs/control.md.
+
+use crate::error::StudyError;
+use exoforge_core::control::config::{ControlConfig, ExperimentRun, Scenario};
+use exoforge_core::control::metrics::{gravity_residual, GravityResidual};
+use exoforge_core::control::ControlError;
+use std::path::Path;
+
+fn input(e: ControlError) -> StudyError {
+    StudyError::input(e.to_string())
+}
+
+/// A scenario file parsed (bounded read, [`exoforge_io::input::read_text`]).
+pub fn read_config(path: &Path) -> Result<ControlConfig, StudyError> {
+    let text = exoforge_io::input::read_text(path)
+        .map_err(|e| StudyError::input(format!("--config {e}")))?;
+    toml::from_str(&text).map_err(|e| StudyError::input(format!("{}: {e}", path.display())))
+}
+
+/// A scenario file parsed and built (`force`: accept a configuration the stiffness check
+/// refuses).
+pub fn load_scenario(path: &Path, force: bool) -> Result<Scenario, StudyError> {
+    read_config(path)?
+        .build(force)
+        .map_err(|e| StudyError::input(format!("{}: {e}", path.display())))
+}
+
+/// RMS of the torque on each actuated joint (N·m) over a run.
+pub fn rms_joint_torque(run: &ExperimentRun) -> Vec<f64> {
+    (0..run.log.data.len())
+        .map(|j| {
+            let v = run.log.channel(j, 5);
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+        })
+        .collect()
+}
+
+/// A scenario's experiments, run.
+#[derive(Clone, Debug)]
+pub struct ControlRun {
+    pub scenario: Scenario,
+    /// The experiments run, every sample recorded (the metrics need them).
+    pub runs: Vec<ExperimentRun>,
+    /// Per run, per joint (N·m).
+    pub rms_joint_torque_nm: Vec<Vec<f64>>,
+    /// The same runs without the weight support, where the scenario has one on a moving body.
+    pub rms_joint_torque_without_support_nm: Option<Vec<Vec<f64>>>,
+    /// Per pose of the scenario's gravity check.
+    pub gravity: Option<Vec<GravityResidual>>,
+}
+
+/// Runs the experiment named `experiment` of the scenario file at `path`, or all of them.
+pub fn simulate(
+    path: &Path,
+    experiment: Option<&str>,
+    force: bool,
+) -> Result<ControlRun, StudyError> {
+    let scenario = load_scenario(path, force)?;
+    let indices: Vec<usize> = match experiment {
+        Some(name) => vec![scenario
+            .experiments
+            .iter()
+            .position(|e| e.name == name)
+            .ok_or_else(|| {
+                StudyError::input(format!(
+                    "--experiment {name}: unknown; the file has: {}",
+                    scenario
+                        .experiments
+                        .iter()
+                        .map(|e| e.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })?],
+        None => (0..scenario.experiments.len()).collect(),
+    };
+    if indices.is_empty() {
+        return Err(StudyError::input(format!(
+            "{}: no [[experiment]] to simulate",
+            path.display()
+        )));
+    }
+    let runs: Vec<ExperimentRun> = indices
+        .iter()
+        .map(|&i| scenario.run_experiment(i, 1))
+        .collect::<Result<_, _>>()
+        .map_err(input)?;
+    let rms_joint_torque_nm = runs.iter().map(rms_joint_torque).collect();
+    let sim = &scenario.simulator;
+    let rms_joint_torque_without_support_nm = if sim.has_support() {
+        let mut bare = scenario.clone();
+        bare.simulator = sim.without_support();
+        Some(
+            indices
+                .iter()
+                .map(|&i| bare.run_experiment(i, 1).map(|r| rms_joint_torque(&r)))
+                .collect::<Result<_, _>>()
+                .map_err(input)?,
+        )
+    } else {
+        None
+    };
+    let gravity = match &scenario.gravity_check {
+        Some((poses, hold)) => Some(gravity_residual(sim, poses, *hold).map_err(input)?),
+        None => None,
+    };
+    Ok(ControlRun {
+        scenario,
+        runs,
+        rms_joint_torque_nm,
+        rms_joint_torque_without_support_nm,
+        gravity,
+    })
+}
