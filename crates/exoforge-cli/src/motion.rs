@@ -3,11 +3,9 @@
 use crate::error::CliError;
 use crate::report::{Cell, Report};
 use clap::{Args, Subcommand};
-use exoforge_study::core::motion::cycle::{normalize_motion, resample_motion, Interpolation};
-use exoforge_study::core::motion::events::strides;
-use exoforge_study::core::motion::{Motion, Side};
+use exoforge_study::core::motion::Motion;
 use exoforge_study::io::motions::bundled_motions;
-use exoforge_study::motion::{prepare_motion, MotionSpec};
+use exoforge_study::motion::{prepare_motion, view_motion, MotionSpec, MotionView};
 use serde_json::json;
 
 #[derive(Args, Debug)]
@@ -138,58 +136,6 @@ fn motion_table(motion: &Motion, cycle_s: Option<f64>) -> Report {
     r
 }
 
-/// One gait cycle normalised to `points` samples from 0 to 100 %: a periodic motion over its
-/// period (the 100 % sample repeats 0 %; progressing positions advance by their mean
-/// velocity × T), a trial between the first two heel strikes of `side`. Natural cubic splines.
-fn one_cycle(motion: &Motion, points: usize, side: Side) -> Result<(Motion, f64), CliError> {
-    let signal = |e: exoforge_study::core::motion::filter::SignalError| {
-        CliError::input(format!("motion {}: {e}", motion.name))
-    };
-    let (start, end, source) = match motion.period_s {
-        Some(period) => {
-            let t0 = motion.time_s[0];
-            let mut m = motion.clone();
-            m.time_s.push(t0 + period);
-            let wrap = |v: &mut Vec<f64>, advance: f64| v.push(v[0] + advance);
-            for v in m.angles_rad.values_mut() {
-                wrap(v, 0.0);
-            }
-            for (name, v) in m.positions_m.iter_mut() {
-                let mean_velocity = motion
-                    .velocities
-                    .get(name)
-                    .map_or(0.0, |d| d.iter().sum::<f64>() / d.len() as f64);
-                wrap(v, mean_velocity * period);
-            }
-            for map in [&mut m.velocities, &mut m.accelerations] {
-                for v in map.values_mut() {
-                    wrap(v, 0.0);
-                }
-            }
-            for g in m.ground.iter_mut() {
-                g.force_n.push(g.force_n[0]);
-                g.cop_m.push(g.cop_m[0]);
-                g.free_moment_nm.push(g.free_moment_nm[0]);
-            }
-            m.period_s = None;
-            (t0, t0 + period, m)
-        }
-        None => {
-            let Some(&(start, end)) = strides(&motion.events, side).first() else {
-                return Err(CliError::input(format!(
-                    "motion '{}' has no complete stride of the {side:?} foot (two heel strikes) to normalise; its events: {}",
-                    motion.name,
-                    motion.events.len()
-                )));
-            };
-            (start, end, motion.clone())
-        }
-    };
-    let cycle = normalize_motion(&source, start, end, points, Interpolation::NaturalCubic)
-        .map_err(signal)?;
-    Ok((cycle, end - start))
-}
-
 fn show(args: &ShowArgs) -> Result<Report, CliError> {
     // Loaded, checked and differentiated as every other command does (a cycle-normalised
     // motion without a duration is refused here as there).
@@ -205,32 +151,12 @@ fn show(args: &ShowArgs) -> Result<Report, CliError> {
     let stride = prepared.stride.describe();
     let loaded = prepared.loaded;
     let motion = loaded.motion.clone();
-    let (motion, cycle_s) = match args.cycle_points {
-        None if args.resample_hz.is_some() => {
-            let rate = args.resample_hz.unwrap_or_default();
-            if !(rate.is_finite() && rate > 0.0 && rate <= 100_000.0) {
-                return Err(CliError::input(format!(
-                    "--resample-hz {rate}; allowed: 0 < rate ≤ 100000 Hz"
-                )));
-            }
-            let (t0, t1) = (motion.time_s[0], motion.time_s[motion.len() - 1]);
-            let points = ((t1 - t0) * rate).floor() as usize + 1;
-            let times: Vec<f64> = (0..points).map(|k| t0 + k as f64 / rate).collect();
-            let period = motion.period_s;
-            let resampled = resample_motion(&motion, &times, Interpolation::NaturalCubic)
-                .map_err(|e| CliError::input(format!("motion {}: {e}", motion.name)))?;
-            (resampled, period)
-        }
-        None => {
-            let period = motion.period_s;
-            (motion, period)
-        }
-        Some(points) => {
-            let side = args.side.into();
-            let (cycle, duration) = one_cycle(&motion, points, side)?;
-            (cycle, Some(duration))
-        }
+    let view = match (args.cycle_points, args.resample_hz) {
+        (Some(points), _) => MotionView::OneCycle { points },
+        (None, Some(rate_hz)) => MotionView::Resampled { rate_hz },
+        (None, None) => MotionView::AsRecorded,
     };
+    let (motion, cycle_s) = view_motion(&motion, view, args.side.into())?;
     let mut r = motion_table(&motion, cycle_s);
     r.note(format!("source: {}", motion.source));
     r.note(stride);

@@ -12,7 +12,8 @@
 
 use crate::error::StudyError;
 use exoforge_core::gait::phases::GaitEvents;
-use exoforge_core::motion::cycle::TimeScale;
+use exoforge_core::motion::cycle::{normalize_motion, resample_motion, Interpolation, TimeScale};
+use exoforge_core::motion::events::strides;
 use exoforge_core::motion::{
     fill_derivatives, Differentiation, GaitEvent, GaitEventKind, Motion, Side,
 };
@@ -382,4 +383,95 @@ pub fn choose_stride(motion: &Motion, spec: &MotionSpec) -> Result<Stride, Study
         events,
         events_source,
     })
+}
+
+/// How a motion is shown (`motion show`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MotionView {
+    /// The samples as loaded and differentiated.
+    AsRecorded,
+    /// Natural cubic splines at a uniform rate (Hz) over the recording.
+    Resampled { rate_hz: f64 },
+    /// One gait cycle normalised to `points` samples, 0–100 %.
+    OneCycle { points: usize },
+}
+
+/// `motion` as `view` shows it, with the cycle duration (s) where it is one cycle.
+pub fn view_motion(
+    motion: &Motion,
+    view: MotionView,
+    side: Side,
+) -> Result<(Motion, Option<f64>), StudyError> {
+    match view {
+        MotionView::AsRecorded => Ok((motion.clone(), motion.period_s)),
+        MotionView::Resampled { rate_hz } => {
+            if !(rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 100_000.0) {
+                return Err(StudyError::input(format!(
+                    "--resample-hz {rate_hz}; allowed: 0 < rate ≤ 100000 Hz"
+                )));
+            }
+            let (t0, t1) = (motion.time_s[0], motion.time_s[motion.len() - 1]);
+            let points = ((t1 - t0) * rate_hz).floor() as usize + 1;
+            let times: Vec<f64> = (0..points).map(|k| t0 + k as f64 / rate_hz).collect();
+            let resampled = resample_motion(motion, &times, Interpolation::NaturalCubic)
+                .map_err(|e| StudyError::input(format!("motion {}: {e}", motion.name)))?;
+            Ok((resampled, motion.period_s))
+        }
+        MotionView::OneCycle { points } => {
+            let (cycle, duration) = one_cycle(motion, points, side)?;
+            Ok((cycle, Some(duration)))
+        }
+    }
+}
+
+/// One gait cycle normalised to `points` samples from 0 to 100 %: a periodic motion over its
+/// period (the 100 % sample repeats 0 %; progressing positions advance by their mean
+/// velocity × T), a trial between the first two heel strikes of `side`. Natural cubic splines.
+fn one_cycle(motion: &Motion, points: usize, side: Side) -> Result<(Motion, f64), StudyError> {
+    let signal = |e: exoforge_core::motion::filter::SignalError| {
+        StudyError::input(format!("motion {}: {e}", motion.name))
+    };
+    let (start, end, source) = match motion.period_s {
+        Some(period) => {
+            let t0 = motion.time_s[0];
+            let mut m = motion.clone();
+            m.time_s.push(t0 + period);
+            let wrap = |v: &mut Vec<f64>, advance: f64| v.push(v[0] + advance);
+            for v in m.angles_rad.values_mut() {
+                wrap(v, 0.0);
+            }
+            for (name, v) in m.positions_m.iter_mut() {
+                let mean_velocity = motion
+                    .velocities
+                    .get(name)
+                    .map_or(0.0, |d| d.iter().sum::<f64>() / d.len() as f64);
+                wrap(v, mean_velocity * period);
+            }
+            for map in [&mut m.velocities, &mut m.accelerations] {
+                for v in map.values_mut() {
+                    wrap(v, 0.0);
+                }
+            }
+            for g in m.ground.iter_mut() {
+                g.force_n.push(g.force_n[0]);
+                g.cop_m.push(g.cop_m[0]);
+                g.free_moment_nm.push(g.free_moment_nm[0]);
+            }
+            m.period_s = None;
+            (t0, t0 + period, m)
+        }
+        None => {
+            let Some(&(start, end)) = strides(&motion.events, side).first() else {
+                return Err(StudyError::input(format!(
+                    "motion '{}' has no complete stride of the {side:?} foot (two heel strikes) to normalise; its events: {}",
+                    motion.name,
+                    motion.events.len()
+                )));
+            };
+            (start, end, motion.clone())
+        }
+    };
+    let cycle = normalize_motion(&source, start, end, points, Interpolation::NaturalCubic)
+        .map_err(signal)?;
+    Ok((cycle, end - start))
 }
