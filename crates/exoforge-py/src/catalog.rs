@@ -1,0 +1,211 @@
+//! `exoforge.Catalog(path)`: list, add, import, export — the `exoforge-catalog` calls of
+//! `exoforge catalog …`, on the same file (`path`, else `$EXOFORGE_CATALOG`, else the user's
+//! catalog).
+
+use crate::{detached, input_err, to_json};
+use exoforge_study::catalog::CatalogChoice;
+use exoforge_study::catalog_db::{
+    fields_from_toml, Catalog, CatalogError, Entry, Filter, ImportOptions, Query, Selection, Value,
+};
+use exoforge_study::StudyError;
+use pyo3::prelude::*;
+use serde_json::{json, Map};
+use std::path::PathBuf;
+
+/// A catalog error as the CLI reports it (input or internal, trailing space trimmed).
+fn cat_err(e: CatalogError) -> StudyError {
+    let msg = e.to_string().trim_end().to_string();
+    if e.is_input() {
+        StudyError::Input(msg)
+    } else {
+        StudyError::Internal(msg)
+    }
+}
+
+fn open(path: Option<PathBuf>, write: bool) -> Result<Catalog, StudyError> {
+    let choice = CatalogChoice::from_args(path, false)?;
+    if write {
+        choice.open_for_writing()
+    } else {
+        choice.open()
+    }
+}
+
+fn query(kind: Option<&str>, filter: Option<&str>) -> Result<Query, StudyError> {
+    let selections = match kind {
+        Some(k) => {
+            let s = Selection::parse_list(k).map_err(cat_err)?;
+            if s.is_empty() {
+                return Err(StudyError::input("kind: empty"));
+            }
+            s
+        }
+        None => Vec::new(),
+    };
+    Ok(Query {
+        selections,
+        filter: filter.map(Filter::parse).transpose().map_err(cat_err)?,
+    })
+}
+
+fn value(v: &Value) -> serde_json::Value {
+    match v {
+        Value::Null => serde_json::Value::Null,
+        Value::Real(x) => json!(x),
+        Value::Integer(i) => json!(i),
+        Value::Text(s) if s.is_empty() => serde_json::Value::Null,
+        Value::Text(s) => json!(s),
+    }
+}
+
+/// One part: its category, every column of its table (SI units in the names), its origin.
+fn row(e: &Entry) -> serde_json::Value {
+    let c = e.record.category;
+    let mut m = Map::new();
+    m.insert("category".into(), json!(c.name()));
+    for col in Catalog::export_columns(&[c]) {
+        if col != "category" {
+            m.insert(
+                col.into(),
+                e.record.get(col).map_or(serde_json::Value::Null, value),
+            );
+        }
+    }
+    m.insert("origin".into(), json!(e.origin.as_str()));
+    serde_json::Value::Object(m)
+}
+
+/// The parts of `kind` (tables or kinds, comma-separated) matching `where`, as JSON rows.
+#[pyfunction]
+#[pyo3(signature = (path=None, *, kind=None, r#where=None))]
+pub fn catalog_list(
+    py: Python<'_>,
+    path: Option<PathBuf>,
+    kind: Option<String>,
+    r#where: Option<String>,
+) -> PyResult<String> {
+    let rows = detached(py, || {
+        let cat = open(path, false)?;
+        let q = query(kind.as_deref(), r#where.as_deref())?;
+        Ok(cat
+            .entries(&q)
+            .map_err(cat_err)?
+            .iter()
+            .map(row)
+            .collect::<Vec<_>>())
+    })?;
+    to_json(&rows)
+}
+
+/// Adds a part from `fields` (FIELD, VALUE pairs; datasheet units allowed) and/or a TOML
+/// file; returns the part as stored.
+#[pyfunction]
+#[pyo3(signature = (path=None, *, kind=None, fields=Vec::new(), from_file=None))]
+pub fn catalog_add(
+    py: Python<'_>,
+    path: Option<PathBuf>,
+    kind: Option<String>,
+    fields: Vec<(String, String)>,
+    from_file: Option<PathBuf>,
+) -> PyResult<String> {
+    let stored = detached(py, || {
+        let selection = kind
+            .as_deref()
+            .map(Selection::parse)
+            .transpose()
+            .map_err(cat_err)?;
+        let mut all: Vec<(String, String)> = Vec::new();
+        let mut context = "add".to_string();
+        if let Some(p) = &from_file {
+            let text = exoforge_study::io::input::read_text(p)
+                .map_err(|e| StudyError::input(format!("--from {e}")))?;
+            let name = p.display().to_string();
+            all = fields_from_toml(&text, &name).map_err(cat_err)?;
+            context = format!("add --from {name}");
+        }
+        for (k, v) in fields {
+            all.retain(|(f, _)| *f != k);
+            all.push((k, v));
+        }
+        if all.is_empty() {
+            return Err(StudyError::input(
+                "add: nothing to add: pass --from part.toml and/or --set FIELD=VALUE",
+            ));
+        }
+        let mut cat = open(path, true)?;
+        let part = cat
+            .add_fields(selection.as_ref(), &all, &context)
+            .map_err(cat_err)?;
+        Ok(row(&cat.get(part.key()).map_err(cat_err)?))
+    })?;
+    to_json(&stored)
+}
+
+/// Imports a CSV file (every row or none): rows, by category, replaced, layout, blank rows.
+#[pyfunction]
+#[pyo3(signature = (file, path=None, *, kind=None, delimiter=",", decimal_comma=false,
+    defaults=Vec::new(), replace=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn catalog_import(
+    py: Python<'_>,
+    file: PathBuf,
+    path: Option<PathBuf>,
+    kind: Option<String>,
+    delimiter: &str,
+    decimal_comma: bool,
+    defaults: Vec<(String, String)>,
+    replace: bool,
+) -> PyResult<String> {
+    let delimiter = match delimiter {
+        "tab" | "\t" => b'\t',
+        t if t.len() == 1 && t.is_ascii() && t != "\"" && t != "\n" && t != "\r" => t.as_bytes()[0],
+        t => {
+            return Err(input_err(format!(
+                "delimiter {t:?}: must be one ASCII character (',', ';', '|') or 'tab'"
+            )))
+        }
+    };
+    let s = detached(py, || {
+        let selection = kind
+            .as_deref()
+            .map(Selection::parse)
+            .transpose()
+            .map_err(cat_err)?;
+        let opts = ImportOptions {
+            selection,
+            delimiter,
+            decimal_comma,
+            defaults,
+            replace,
+        };
+        open(path, true)?
+            .import_csv_file(&file, &opts)
+            .map_err(cat_err)
+    })?;
+    to_json(&json!({
+        "rows": s.rows,
+        "by_category": s.by_category.iter().map(|(c, n)| (c.name().to_string(), json!(n))).collect::<Map<_, _>>(),
+        "replaced": s.replaced,
+        "layout": s.layout,
+        "blank_rows": s.blank_rows,
+    }))
+}
+
+/// Exports the parts of `kind` matching `where` to a CSV file in SI units (it imports back to
+/// the same rows); returns the number of rows.
+#[pyfunction]
+#[pyo3(signature = (file, path=None, *, kind=None, r#where=None))]
+pub fn catalog_export(
+    py: Python<'_>,
+    file: PathBuf,
+    path: Option<PathBuf>,
+    kind: Option<String>,
+    r#where: Option<String>,
+) -> PyResult<usize> {
+    detached(py, || {
+        let q = query(kind.as_deref(), r#where.as_deref())?;
+        open(path, false)?
+            .export_csv_file(&q, &file)
+            .map_err(cat_err)
+    })
+}
