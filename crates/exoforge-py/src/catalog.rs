@@ -75,7 +75,8 @@ fn row(e: &Entry) -> serde_json::Value {
     serde_json::Value::Object(m)
 }
 
-/// The parts of `kind` (tables or kinds, comma-separated) matching `where`, as JSON rows.
+/// The parts of `kind` (tables or kinds, comma-separated) matching `where`: `columns` (every
+/// column of the tables searched) and `rows` (each part with its own table's columns).
 #[pyfunction]
 #[pyo3(signature = (path=None, *, kind=None, r#where=None))]
 pub fn catalog_list(
@@ -84,17 +85,25 @@ pub fn catalog_list(
     kind: Option<String>,
     r#where: Option<String>,
 ) -> PyResult<String> {
-    let rows = detached(py, || {
+    let (columns, rows) = detached(py, || {
         let cat = open(path, false)?;
         let q = query(kind.as_deref(), r#where.as_deref())?;
-        Ok(cat
+        let mut columns = vec!["category"];
+        columns.extend(
+            Catalog::export_columns(&q.categories())
+                .into_iter()
+                .filter(|c| *c != "category"),
+        );
+        columns.push("origin");
+        let rows = cat
             .entries(&q)
             .map_err(cat_err)?
             .iter()
             .map(row)
-            .collect::<Vec<_>>())
+            .collect::<Vec<_>>();
+        Ok((columns, rows))
     })?;
-    to_json(&rows)
+    to_json(&json!({"columns": columns, "rows": rows}))
 }
 
 /// Adds a part from `fields` (FIELD, VALUE pairs; datasheet units allowed) and/or a TOML

@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -588,12 +588,12 @@ class Catalog:
         """Parts of ``kind`` (motor, gearbox, cylinder, rotary-hydraulic, spring, or a kind such
         as brushless, strain-wave; comma-separated) matching ``where`` (e.g.
         ``"nominal_torque_Nm > 0.5 and mass_kg < 1"``): category, every column, origin."""
-        rows = json.loads(_native.catalog_list(self.path, kind=kind, where=where))
-        return Table.from_rows(rows, _union_keys(rows))
+        d = json.loads(_native.catalog_list(self.path, kind=kind, where=where))
+        return Table.from_rows(d["rows"], d["columns"])
 
     def parts(self, kind: Optional[str] = None, where: Optional[str] = None) -> List[Dict[str, Any]]:
         """As :meth:`list`, one dict per part (only its own table's columns)."""
-        return json.loads(_native.catalog_list(self.path, kind=kind, where=where))
+        return json.loads(_native.catalog_list(self.path, kind=kind, where=where))["rows"]
 
     def add(
         self,
@@ -648,10 +648,3 @@ class Catalog:
 
 def _text(v: Any) -> str:
     return "" if v is None else str(v)
-
-
-def _union_keys(rows: Sequence[Mapping[str, Any]]) -> List[str]:
-    keys: Dict[str, None] = {}
-    for r in rows:
-        keys.update(dict.fromkeys(r))
-    return list(keys)
