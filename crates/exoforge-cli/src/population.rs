@@ -4,27 +4,30 @@
 //! Torques: by default Winter's trial with its measured ground reaction scaled to each subject
 //! (forces by body mass, positions by leg length); a motion without GRF uses the support/swing
 //! model.
+//!
+//! `--shard I/N --part FILE` runs one contiguous share of the subjects and writes its mergeable
+//! statistics; `exoforge population merge PARTS…` prints the statistics of the whole.
 
 use crate::error::CliError;
 use crate::report::{Cell, Report, Staged};
-use clap::{Args, ValueEnum};
+use clap::{Args, Subcommand, ValueEnum};
 use exoforge_study::core::anthropometry::{BspModel, Sex};
 use exoforge_study::core::gait::phases::DynamicsMode;
 use exoforge_study::core::population::coverage::{Capability, CHECKS};
 use exoforge_study::core::population::sample::Sampling;
-use exoforge_study::core::population::stats::GroupStats;
+use exoforge_study::core::population::stats::{Accumulator, GroupStats, Summary};
 use exoforge_study::core::population::{
     metrics, Scratch, Subject, SubjectResult, JOINTS, METRIC_NAMES,
 };
 use exoforge_study::io::population_data::read_subjects;
 use exoforge_study::population::{
-    fitted_model, run_population, PopulationSetup, SexChoice, SubjectSource, BATCH,
+    fitted_model, merge_files, run_population, PercentileAccuracy, PopulationPart, PopulationSetup,
+    RowWriter, SexChoice, Shard, SubjectSource, BATCH,
 };
 use exoforge_study::{ExoSpec, MotionSpec, Study, StudyError, StudyOptions};
 use serde_json::{json, Value};
-use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SexArg {
@@ -56,7 +59,10 @@ pub enum ModeArg {
 }
 
 #[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct PopulationArgs {
+    #[command(subcommand)]
+    pub command: Option<PopulationCommand>,
     /// Write a self-contained HTML report with histograms (SVG) of the joint requirements per group.
     #[arg(long)]
     pub report: Option<PathBuf>,
@@ -126,6 +132,33 @@ pub struct PopulationArgs {
     /// No progress bar on stderr.
     #[arg(long = "no-progress")]
     pub no_progress: bool,
+    /// Evaluate only shard I of N (contiguous subject indices, the same seeds as one run);
+    /// write its statistics with --part and merge the parts with `population merge`.
+    #[arg(long, value_name = "I/N", requires = "part")]
+    pub shard: Option<String>,
+    /// Write the run's mergeable statistics (JSON part file) here.
+    #[arg(long, value_name = "FILE.json")]
+    pub part: Option<PathBuf>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum PopulationCommand {
+    /// Merge the part files of every shard of one study (`--shard I/N --part FILE`) into the
+    /// statistics of the whole population.
+    Merge(MergeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The part files, one per shard, in any order.
+    #[arg(required = true, value_name = "PARTS")]
+    pub parts: Vec<PathBuf>,
+    /// Target share for the covering requirement (0 < share < 1).
+    #[arg(long, default_value_t = 0.95)]
+    pub coverage: f64,
+    /// Write a self-contained HTML report with histograms of the joint requirements per group.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 const PERCENTILES: [f64; 5] = [0.05, 0.25, 0.5, 0.75, 0.95];
@@ -327,10 +360,12 @@ fn capability_from_json(v: &Value) -> Result<Capability, String> {
     Ok(Capability { limits })
 }
 
-/// The per-subject rows, written to a staged file (renamed into place when the run succeeds).
-enum Stream {
-    Csv(Box<csv::Writer<std::io::BufWriter<std::fs::File>>>, Staged),
-    Jsonl(std::io::BufWriter<std::fs::File>, Staged),
+/// The per-subject rows, written to a staged file (renamed into place when the run succeeds):
+/// CSV, or JSON lines for `.jsonl`/`.ndjson`. Rows are formatted on the worker threads.
+struct Stream {
+    jsonl: bool,
+    file: std::io::BufWriter<std::fs::File>,
+    staged: Staged,
 }
 
 fn stream_columns() -> Vec<String> {
@@ -340,53 +375,80 @@ fn stream_columns() -> Vec<String> {
 }
 
 impl Stream {
-    fn open(path: &std::path::Path) -> Result<Self, CliError> {
+    fn open(path: &Path) -> Result<Self, CliError> {
         let staged = Staged::new("--stream", path)?;
-        let w = std::io::BufWriter::new(staged.file()?);
+        let mut file = std::io::BufWriter::new(staged.file()?);
         let jsonl = path
             .extension()
             .and_then(|e| e.to_str())
             .is_some_and(|e| e.eq_ignore_ascii_case("jsonl") || e.eq_ignore_ascii_case("ndjson"));
-        if jsonl {
-            Ok(Stream::Jsonl(w, staged))
-        } else {
-            let mut c = csv::Writer::from_writer(w);
-            c.write_record(stream_columns()).map_err(io_err)?;
-            Ok(Stream::Csv(Box::new(c), staged))
+        if !jsonl {
+            let mut header = csv::Writer::from_writer(Vec::new());
+            header.write_record(stream_columns()).map_err(io_err)?;
+            file.write_all(&header.into_inner().map_err(io_err)?)
+                .map_err(io_err)?;
         }
-    }
-
-    fn write(&mut self, r: &SubjectResult) -> Result<(), CliError> {
-        let m = metrics(r);
-        match self {
-            Stream::Csv(w, _) => {
-                let mut rec = vec![
-                    r.subject.id.to_string(),
-                    r.subject.sex.name().to_string(),
-                    r.subject.group_name().to_string(),
-                ];
-                rec.extend(m.iter().map(|x| format!("{x}")));
-                w.write_record(&rec).map_err(io_err)
-            }
-            Stream::Jsonl(w, _) => {
-                let mut o = serde_json::Map::new();
-                o.insert("subject".into(), json!(r.subject.id));
-                o.insert("sex".into(), json!(r.subject.sex.name()));
-                o.insert("group".into(), json!(r.subject.group_name()));
-                for (k, x) in METRIC_NAMES.iter().zip(m) {
-                    o.insert((*k).into(), json!(x));
-                }
-                writeln!(w, "{}", Value::Object(o)).map_err(io_err)
-            }
-        }
+        Ok(Stream {
+            jsonl,
+            file,
+            staged,
+        })
     }
 
     /// Flushes the rows; the staged file is put in place with the command's other outputs.
-    fn finish(self) -> Result<Staged, CliError> {
-        match self {
-            Stream::Csv(mut w, staged) => w.flush().map_err(io_err).map(|_| staged),
-            Stream::Jsonl(mut w, staged) => w.flush().map_err(io_err).map(|_| staged),
+    fn finish(mut self) -> Result<Staged, CliError> {
+        self.file.flush().map_err(io_err)?;
+        Ok(self.staged)
+    }
+}
+
+impl RowWriter for Stream {
+    fn format(&self, results: &[SubjectResult], out: &mut Vec<u8>) {
+        // Writing into a Vec cannot fail.
+        if self.jsonl {
+            for r in results {
+                let m = metrics(r);
+                out.extend_from_slice(b"{\"subject\":");
+                let _ = write!(out, "{}", r.subject.id);
+                for (key, text) in [
+                    ("sex", r.subject.sex.name()),
+                    ("group", r.subject.group_name()),
+                ] {
+                    let _ = write!(out, ",\"{key}\":");
+                    let _ = serde_json::to_writer(&mut *out, text);
+                }
+                for (k, x) in METRIC_NAMES.iter().zip(m) {
+                    let _ = write!(out, ",\"{k}\":");
+                    let _ = serde_json::to_writer(&mut *out, &x);
+                }
+                out.extend_from_slice(b"}\n");
+            }
+        } else {
+            let mut w = csv::Writer::from_writer(out);
+            let mut field = String::new();
+            for r in results {
+                let m = metrics(r);
+                let mut cell = |w: &mut csv::Writer<&mut Vec<u8>>, v: &dyn std::fmt::Display| {
+                    field.clear();
+                    let _ = std::fmt::Write::write_fmt(&mut field, format_args!("{v}"));
+                    let _ = w.write_field(&field);
+                };
+                cell(&mut w, &r.subject.id);
+                cell(&mut w, &r.subject.sex.name());
+                cell(&mut w, &r.subject.group_name());
+                for x in m {
+                    cell(&mut w, &x);
+                }
+                let _ = w.write_record(None::<&[u8]>);
+            }
+            let _ = w.flush();
         }
+    }
+
+    fn write(&mut self, rows: &[u8]) -> Result<(), StudyError> {
+        self.file
+            .write_all(rows)
+            .map_err(|e| StudyError::input(format!("--stream: {e}")))
     }
 }
 
@@ -395,29 +457,32 @@ fn io_err(e: impl std::fmt::Display) -> CliError {
 }
 
 pub fn run(args: &PopulationArgs) -> Result<Report, CliError> {
-    if !(args.coverage > 0.0 && args.coverage < 1.0) {
-        return Err(CliError::input(format!(
-            "--coverage {}; allowed: 0 < share < 1",
-            args.coverage
-        )));
+    if let Some(PopulationCommand::Merge(m)) = &args.command {
+        return run_merge(m);
     }
+    check_coverage(args.coverage)?;
+    let shard = match &args.shard {
+        Some(text) => text.parse::<Shard>()?,
+        None => Shard::WHOLE,
+    };
     let started = std::time::Instant::now();
     let setup = setup(args)?;
     let mut notes = setup.notes.clone();
     let source = source(args, &mut notes)?;
     let cap = capability(args, &setup)?;
     let mut stream = args.stream.as_deref().map(Stream::open).transpose()?;
-    let total = source.len();
-    let show = !args.no_progress && total >= 2 * BATCH;
+    let in_shard = {
+        let r = shard.range(source.len());
+        r.end - r.start
+    };
+    let show = !args.no_progress && in_shard >= 2 * BATCH;
     let run = run_population(
         &setup,
         &source,
         cap,
+        shard,
         args.threads,
-        &mut |r| match &mut stream {
-            Some(s) => s.write(r).map_err(|e| StudyError::input(e.to_string())),
-            None => Ok(()),
-        },
+        stream.as_mut().map(|s| s as &mut dyn RowWriter),
         &mut |end, total| {
             if show {
                 let done = end as f64 / total as f64;
@@ -435,25 +500,98 @@ pub fn run(args: &PopulationArgs) -> Result<Report, CliError> {
     if show {
         eprintln!();
     }
-    let mut staged_stream = None;
-    if let Some(s) = stream {
-        staged_stream = Some(s.finish()?);
-    }
-    let (groups, all, counter) = (run.groups, run.all, run.coverage);
+    let mut part = run.part;
+    part.notes = notes;
     let elapsed = started.elapsed().as_secs_f64();
-    let mut report = tables_report(&groups, &all, args.coverage);
-    report.files.extend(staged_stream);
-    report.notes.extend(notes);
+    let mut report = statistics_report(&part, args.coverage);
+    if let Some(s) = stream {
+        report.files.push(s.finish()?);
+    }
+    let r = part.subjects;
     report.note(format!(
-        "{total} subjects in {elapsed:.2} s on {} thread(s); percentiles exact up to {} values per group, else from a log histogram (0.2 % bins)",
+        "{} subjects in {elapsed:.2} s on {} thread(s)",
+        r.end - r.start,
         run.threads,
-        exoforge_study::core::population::stats::EXACT_CAP
     ));
+    if shard != Shard::WHOLE {
+        report.note(format!(
+            "shard {shard}: subjects {}–{} of {} (0-based indices; the statistics above are this shard's only — merge every shard's --part with `exoforge population merge`)",
+            r.start,
+            r.end.saturating_sub(1),
+            r.total
+        ));
+    }
     if let Some(path) = &args.stream {
         report.note(format!("per-subject rows streamed to {}", path.display()));
     }
-    if let Some(c) = &counter {
-        let cr = c.report(args.coverage);
+    if let Some(path) = &args.part {
+        report
+            .files
+            .push(Staged::text("--part", path, &part.to_json())?);
+        report.note(format!(
+            "mergeable statistics written to {}",
+            path.display()
+        ));
+    }
+    report.metadata.insert("run_time_s".into(), json!(elapsed));
+    if let Some(path) = &args.report {
+        let html = html_report(&part, &report);
+        report.files.push(Staged::text("--report", path, &html)?);
+    }
+    Ok(report)
+}
+
+fn check_coverage(coverage: f64) -> Result<(), CliError> {
+    if coverage > 0.0 && coverage < 1.0 {
+        Ok(())
+    } else {
+        Err(CliError::input(format!(
+            "--coverage {coverage}; allowed: 0 < share < 1"
+        )))
+    }
+}
+
+/// `exoforge population merge PARTS…`.
+fn run_merge(args: &MergeArgs) -> Result<Report, CliError> {
+    check_coverage(args.coverage)?;
+    let paths: Vec<&Path> = args.parts.iter().map(PathBuf::as_path).collect();
+    let part = merge_files(&paths)?;
+    let mut report = statistics_report(&part, args.coverage);
+    report.note(format!(
+        "merged {} part(s) of {} subjects (study fingerprint {})",
+        paths.len(),
+        part.subjects.total,
+        part.fingerprint
+    ));
+    if let Some(path) = &args.report {
+        let html = html_report(&part, &report);
+        report.files.push(Staged::text("--report", path, &html)?);
+    }
+    Ok(report)
+}
+
+/// The statistics table, notes and metadata of a run or of merged parts.
+fn statistics_report(part: &PopulationPart, target: f64) -> Report {
+    let mut ps = PERCENTILES.to_vec();
+    ps.push(target);
+    let summary = part.summary(&ps, target);
+    let mut report = tables_report(&summary, target);
+    report.notes.extend(part.notes.iter().cloned());
+    report.note(match summary.percentile_accuracy {
+        PercentileAccuracy::Exact => {
+            "percentiles exact: linear interpolation between order statistics (type 7)".to_string()
+        }
+        PercentileAccuracy::Sketch { relative_accuracy } => format!(
+            "percentiles from a DDSketch (mergeable quantile sketch) of relative accuracy {relative_accuracy}: each within {} % of the exact type-7 percentile (exact up to {} values per group in one run)",
+            100.0 * relative_accuracy,
+            exoforge_study::core::population::stats::EXACT_CAP
+        ),
+    });
+    report.metadata.insert(
+        "percentile_accuracy".into(),
+        serde_json::to_value(summary.percentile_accuracy).expect("serializes"),
+    );
+    if let Some(cr) = &summary.coverage {
         report.note(format!(
             "coverage of the actuator set: {:.2} % of {} subjects (95 % Wilson CI {:.2}–{:.2} %); binding check: {}; scale the whole set by {:.3} to cover {:.0} %",
             100.0 * cr.share,
@@ -474,6 +612,12 @@ pub fn run(args: &PopulationArgs) -> Result<Report, CliError> {
                     .map(move |(k, check)| (format!("{name}_{check}"), json!(cr.failures[j][k])))
             })
             .collect();
+        let limits = part
+            .stats
+            .coverage
+            .as_ref()
+            .map(|c| c.capability.limits)
+            .unwrap_or([[f64::INFINITY; 4]; 3]);
         report.metadata.insert(
             "coverage".into(),
             json!({
@@ -485,17 +629,18 @@ pub fn run(args: &PopulationArgs) -> Result<Report, CliError> {
                 "failures": failures,
                 "target_share": cr.target_share,
                 "scale_for_target": cr.scale_for_target,
-                "limits": c.capability.limits.iter().map(|l| l.map(|x| if x.is_finite() { json!(x) } else { Value::Null })).collect::<Vec<_>>(),
+                "limits": limits.iter().map(|l| l.map(|x| if x.is_finite() { json!(x) } else { Value::Null })).collect::<Vec<_>>(),
             }),
         );
     }
-    report.metadata.insert("subjects".into(), json!(total));
-    report.metadata.insert("run_time_s".into(), json!(elapsed));
-    if let Some(path) = &args.report {
-        let html = html_report(&groups, &all, &report);
-        report.files.push(Staged::text("--report", path, &html)?);
-    }
-    Ok(report)
+    report
+        .metadata
+        .insert("subjects".into(), json!(summary.subjects));
+    report.metadata.insert(
+        "shard".into(),
+        json!({"index": part.shard.index, "count": part.shard.count, "start": part.subjects.start, "end": part.subjects.end, "total": part.subjects.total}),
+    );
+    report
 }
 
 /// Metrics shown as histograms in the HTML report.
@@ -511,10 +656,7 @@ const HISTOGRAM_METRICS: [&str; 6] = [
 /// An equal-mass histogram of one metric as inline SVG: 20 bins between the 1st and 99th
 /// percentiles, each of mass 4.9 %, drawn with height = density (mass / width), so the area of a
 /// bar is its share of the group; the 5th, 50th and 95th percentiles are marked.
-fn histogram_svg(
-    acc: &exoforge_study::core::population::stats::Accumulator,
-    title: &str,
-) -> String {
+fn histogram_svg(acc: &Accumulator, title: &str) -> String {
     const W: f64 = 360.0;
     const H: f64 = 180.0;
     const PAD: f64 = 30.0;
@@ -568,7 +710,8 @@ fn escape(text: &str) -> String {
 }
 
 /// The population section: the statistics table and one row of histograms per group.
-fn html_report(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, report: &Report) -> String {
+fn html_report(part: &PopulationPart, report: &Report) -> String {
+    let (groups, all) = (&part.stats.groups, &part.stats.all);
     let mut body = format!("<h1>{}</h1><ul>", escape(&report.title));
     for n in &report.notes {
         body += &format!("<li>{}</li>", escape(n));
@@ -616,7 +759,8 @@ fn html_report(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, report: 
 
 /// Tables 8–9 layout: a block of rows per group (mean, SD, min, max, percentiles), one column
 /// per metric; then the covering requirement and the paper's max + SD rule per metric.
-fn tables_report(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, target: f64) -> Report {
+/// `summary` has the percentiles [`PERCENTILES`] and then `target`.
+fn tables_report(summary: &exoforge_study::population::PopulationSummary, target: f64) -> Report {
     let mut columns = vec!["group".to_string(), "statistic".to_string()];
     columns.extend(METRIC_NAMES.iter().map(|s| s.to_string()));
     let mut r = Report::new(
@@ -624,14 +768,13 @@ fn tables_report(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, target
         columns,
     );
     let mut stats_json = serde_json::Map::new();
-    let blocks = groups
+    let blocks = summary
+        .groups
         .iter()
         .map(|(k, v)| (k.as_str(), v))
-        .chain([("all", all)]);
-    for (name, g) in blocks {
-        let mut ps = PERCENTILES.to_vec();
-        ps.push(target);
-        let sums: Vec<_> = g.metrics.iter().map(|a| a.summary(&ps)).collect();
+        .chain([("all", &summary.all)]);
+    for (name, sums) in blocks {
+        let sums: &Vec<Summary> = sums;
         let mut rows: Vec<(String, Vec<f64>)> = vec![
             ("N".into(), sums.iter().map(|s| s.n as f64).collect()),
             ("mean".into(), sums.iter().map(|s| s.mean).collect()),
@@ -681,7 +824,7 @@ fn tables_report(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, target
         stats_json.insert(name.to_string(), Value::Object(gj));
     }
     r.note(format!("covering P{}: the smallest value of each requirement met by that share of the group (marginal, per metric; a set covering every metric at once needs the coverage scale below); paper rule: the group maximum + one SD (kavalieros2022 §3, for comparison)", target * 100.0));
-    r.note("SD: sample SD (n − 1); percentiles: linear interpolation between order statistics (type 7)");
+    r.note("SD: sample SD (n − 1); mean from a compensated (Neumaier) sum, SD by Welford / Chan et al.");
     r.metadata
         .insert("statistics".into(), Value::Object(stats_json));
     r

@@ -2,6 +2,25 @@
 //! order), group statistics, the coverage of an actuator set. Subjects come from a file or are
 //! sampled from NHANES/ANSUR; each sampled subject has its own random stream, so the result does
 //! not depend on the number of threads. docs/population.md.
+//!
+//! # Library API (the CLI and the Python package call these)
+//! * [`PopulationSetup::new`]`(&Study, BspModel)`: the stride, tables and exoskeleton, once.
+//! * [`fitted_model`] / [`SubjectSource`]: who is evaluated.
+//! * [`run_shard`]`(&setup, &source, Option<Capability>, Shard, threads) -> PopulationPart`:
+//!   the statistics of shard `I/N` (contiguous subject indices, [`Shard::range`]); [`Shard::WHOLE`]
+//!   is a whole run. [`run_population`] is the same with per-subject rows ([`RowWriter`]) and a
+//!   progress callback.
+//! * [`PopulationPart`]: serde (JSON: [`PopulationPart::to_json`], [`PopulationPart::from_json`],
+//!   [`PopulationPart::read`]), versioned, with the study's [`fingerprint`].
+//! * [`merge`]`(&[PopulationPart]) -> Result<PopulationPart, MergeError>` (or [`merge_files`]):
+//!   every shard of one study, once each, in any order → the whole population's part.
+//! * [`PopulationPart::summary`]`(percentiles, coverage_target) -> PopulationSummary`: per group
+//!   and over everyone, per metric n, mean, SD, min, max, percentiles, and the coverage; the
+//!   summary says whether its percentiles are exact or from the sketch (relative accuracy α).
+//!
+//! Results are independent of the thread count: subjects are evaluated in fixed chunks of
+//! [`CHUNK`] indices, each chunk's statistics gathered in index order and the chunks merged in
+//! index order.
 
 use crate::error::StudyError;
 use crate::study::{GroundSource, Study};
@@ -10,15 +29,25 @@ use exoforge_core::exoskeleton::Exoskeleton;
 use exoforge_core::gait::cycle::Cycle;
 use exoforge_core::population::coverage::{Capability, CoverageCounter};
 use exoforge_core::population::sample::{PopulationModel, Sampling, SexModel};
-use exoforge_core::population::stats::GroupStats;
-use exoforge_core::population::METRIC_NAMES;
-use exoforge_core::population::{evaluate_subject, metrics, Scratch, Subject, SubjectResult};
+use exoforge_core::population::stats::PopulationStats;
+use exoforge_core::population::{evaluate_subject, Scratch, Subject, SubjectResult};
 use exoforge_io::population_data::{stature_mass_rows, PopulationSource};
 use rayon::prelude::*;
-use std::collections::BTreeMap;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
-/// Subjects evaluated per batch (memory bound: one batch of results at a time).
-pub const BATCH: u64 = 16_384;
+mod part;
+pub use part::{
+    fingerprint, merge, merge_files, MergeError, PercentileAccuracy, PopulationPart,
+    PopulationSummary, SubjectRange, PART_FORMAT, PART_VERSION,
+};
+
+/// Subjects whose statistics are gathered together, in index order, on one thread; chunks are
+/// merged in index order (so the thread count does not change the result).
+pub const CHUNK: u64 = 1024;
+/// Subjects evaluated per batch (memory bound: one batch of rows at a time; progress after
+/// each).
+pub const BATCH: u64 = 16 * CHUNK;
 /// Most worker threads a run may ask for.
 pub const MAX_THREADS: usize = 256;
 /// Most subjects one run may hold (≈ 12 h at 42 µs each on two cores; shard larger studies).
@@ -168,34 +197,137 @@ pub fn fitted_model(
     Ok((model, notes))
 }
 
-/// What a population run gathered.
+/// Shard `index` of `count` (1 ≤ index ≤ count): the contiguous subject indices
+/// [⌊(index−1)·N/count⌋, ⌊index·N/count⌋) of N subjects. Written `I/N`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "ShardData")]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+#[derive(Deserialize)]
+struct ShardData {
+    index: u64,
+    count: u64,
+}
+
+impl TryFrom<ShardData> for Shard {
+    type Error = StudyError;
+
+    fn try_from(d: ShardData) -> Result<Self, StudyError> {
+        Shard::new(d.index, d.count)
+    }
+}
+
+impl Shard {
+    /// The whole population.
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// Shard `index` of `count`; 1 ≤ index ≤ count ≤ [`MAX_SUBJECTS`].
+    pub fn new(index: u64, count: u64) -> Result<Self, StudyError> {
+        if !(1..=MAX_SUBJECTS).contains(&count) || !(1..=count).contains(&index) {
+            return Err(StudyError::input(format!(
+                "shard {index}/{count}; allowed: I/N with 1 ≤ I ≤ N ≤ {MAX_SUBJECTS}"
+            )));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The subject indices of this shard of `total` subjects.
+    pub fn range(&self, total: u64) -> Range<u64> {
+        let at = |k: u64| (u128::from(k) * u128::from(total) / u128::from(self.count)) as u64;
+        at(self.index - 1)..at(self.index)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = StudyError;
+
+    /// `I/N`, e.g. `2/8`.
+    fn from_str(s: &str) -> Result<Self, StudyError> {
+        let bad = || {
+            StudyError::input(format!(
+                "shard '{s}'; expected I/N with 1 ≤ I ≤ N (e.g. 2/8)"
+            ))
+        };
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let i = i.trim().parse().map_err(|_| bad())?;
+        let n = n.trim().parse().map_err(|_| bad())?;
+        Shard::new(i, n)
+    }
+}
+
+/// Per-subject rows of a run: each chunk's results are formatted on a worker thread
+/// ([`RowWriter::format`], in parallel) and the chunks' bytes written in subject order
+/// ([`RowWriter::write`], on the calling thread).
+pub trait RowWriter: Sync {
+    /// Append the rows of `results` (consecutive subjects, in order) to `out`.
+    fn format(&self, results: &[SubjectResult], out: &mut Vec<u8>);
+    /// Write formatted rows.
+    fn write(&mut self, rows: &[u8]) -> Result<(), StudyError>;
+}
+
+/// What a population run gathered, and how.
 #[derive(Clone, Debug)]
 pub struct PopulationRun {
-    /// Statistics per group (the sex, or a subjects-file column), and over everyone.
-    pub groups: BTreeMap<String, GroupStats>,
-    pub all: GroupStats,
-    pub coverage: Option<CoverageCounter>,
-    pub subjects: u64,
+    /// The statistics of the shard run (the whole population for [`Shard::WHOLE`]).
+    pub part: PopulationPart,
     pub threads: usize,
     pub elapsed_s: f64,
 }
 
-/// Runs every subject of `source` through `setup` on `threads` worker threads (all cores by
-/// default) in batches of [`BATCH`]; `each` sees every result in subject order (streaming),
-/// `progress(done, total)` after every batch.
+/// The statistics of shard `shard` of `source` through `setup` on `threads` worker threads (all
+/// cores by default): [`run_population`] without rows or progress.
+pub fn run_shard(
+    setup: &PopulationSetup,
+    source: &SubjectSource,
+    capability: Option<Capability>,
+    shard: Shard,
+    threads: Option<usize>,
+) -> Result<PopulationPart, StudyError> {
+    run_population(
+        setup,
+        source,
+        capability,
+        shard,
+        threads,
+        None,
+        &mut |_, _| {},
+    )
+    .map(|r| r.part)
+}
+
+/// Runs the subjects of shard `shard` of `source` through `setup` on `threads` worker threads
+/// (all cores by default) in batches of [`BATCH`]; `rows` (if any) receives every result in
+/// subject order, `progress(done, total)` is called after every batch (counts within the
+/// shard). The part's notes are the setup's.
 pub fn run_population(
     setup: &PopulationSetup,
     source: &SubjectSource,
     capability: Option<Capability>,
+    shard: Shard,
     threads: Option<usize>,
-    each: &mut dyn FnMut(&SubjectResult) -> Result<(), StudyError>,
+    mut rows: Option<&mut dyn RowWriter>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<PopulationRun, StudyError> {
     let started = std::time::Instant::now();
-    if source.len() > MAX_SUBJECTS {
+    let total = source.len();
+    if total > MAX_SUBJECTS {
         return Err(StudyError::input(format!(
-            "{} subjects; allowed: 1 to {MAX_SUBJECTS} in one run",
-            source.len()
+            "{total} subjects; allowed: 1 to {MAX_SUBJECTS} in one run"
+        )));
+    }
+    if shard.count > total {
+        return Err(StudyError::input(format!(
+            "shard {shard}: {} shards of {total} subjects; allowed: at most one shard per subject",
+            shard.count
         )));
     }
     let mut builder = rayon::ThreadPoolBuilder::new();
@@ -210,42 +342,68 @@ pub fn run_population(
     let pool = builder
         .build()
         .map_err(|e| StudyError::internal(format!("thread pool: {e}")))?;
-    let mut groups: BTreeMap<String, GroupStats> = BTreeMap::new();
-    let mut all = GroupStats::new(METRIC_NAMES.len());
-    let mut coverage = capability.map(CoverageCounter::new);
-    let total = source.len();
-    let mut start = 0;
-    while start < total {
-        let end = (start + BATCH).min(total);
-        let batch: Vec<Result<SubjectResult, StudyError>> = pool.install(|| {
-            (start..end)
-                .into_par_iter()
-                .map_init(Scratch::default, |scratch, i| {
-                    setup.evaluate(&source.subject(i), scratch)
-                })
+    let fingerprint = fingerprint(setup, source, capability.as_ref());
+    let range = shard.range(total);
+    let mut stats = PopulationStats::new(capability.map(CoverageCounter::new));
+    let want_rows = rows.is_some();
+    let mut start = range.start;
+    while start < range.end {
+        let end = (start + BATCH).min(range.end);
+        let chunks: Vec<u64> = (start..end).step_by(CHUNK as usize).collect();
+        let formatter: Option<&dyn RowWriter> = rows.as_deref().map(|r| r as &dyn RowWriter);
+        let batch: Vec<Result<(PopulationStats, Vec<u8>), StudyError>> = pool.install(|| {
+            chunks
+                .par_iter()
+                .map_init(
+                    || (Scratch::default(), Vec::new()),
+                    |(scratch, results), &c0| {
+                        let c1 = (c0 + CHUNK).min(end);
+                        let mut chunk_stats = PopulationStats::new(
+                            stats
+                                .coverage
+                                .as_ref()
+                                .map(|c| CoverageCounter::new(c.capability)),
+                        );
+                        results.clear();
+                        for i in c0..c1 {
+                            let r = setup.evaluate(&source.subject(i), scratch)?;
+                            chunk_stats.push(&r);
+                            if want_rows {
+                                results.push(r);
+                            }
+                        }
+                        let mut bytes = Vec::new();
+                        if let Some(f) = formatter {
+                            f.format(results, &mut bytes);
+                        }
+                        Ok((chunk_stats, bytes))
+                    },
+                )
                 .collect()
         });
-        for r in batch {
-            let r = r?;
-            let m = metrics(&r);
-            all.push(&m);
-            groups
-                .entry(r.subject.group_name().to_string())
-                .or_insert_with(|| GroupStats::new(METRIC_NAMES.len()))
-                .push(&m);
-            if let Some(c) = &mut coverage {
-                c.push(&r);
+        for chunk in batch {
+            let (chunk_stats, bytes) = chunk?;
+            stats.merge(&chunk_stats).map_err(StudyError::internal)?;
+            if let Some(r) = rows.as_deref_mut() {
+                r.write(&bytes)?;
             }
-            each(&r)?;
         }
+        progress(end - range.start, range.end - range.start);
         start = end;
-        progress(end, total);
     }
+    let part = PopulationPart::new(
+        fingerprint,
+        shard,
+        SubjectRange {
+            start: range.start,
+            end: range.end,
+            total,
+        },
+        setup.notes.clone(),
+        stats,
+    );
     Ok(PopulationRun {
-        groups,
-        all,
-        coverage,
-        subjects: total,
+        part,
         threads: pool.current_num_threads(),
         elapsed_s: started.elapsed().as_secs_f64(),
     })

@@ -4,7 +4,7 @@
 
 use super::stats::Accumulator;
 use super::{JointDemand, SubjectResult, JOINTS};
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The checks, per joint.
 pub const CHECKS: [&str; 4] = [
@@ -15,11 +15,23 @@ pub const CHECKS: [&str; 4] = [
 ];
 
 /// What the actuator of each joint offers at the joint (output side): peak torque, continuous
-/// (RMS) torque, speed, power. `f64::INFINITY` = not checked.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// (RMS) torque, speed, power. `f64::INFINITY` = not checked (`null` when serialized).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Capability {
     /// Hip, knee, ankle × [`CHECKS`].
+    #[serde(serialize_with = "limits_out", deserialize_with = "limits_in")]
     pub limits: [[f64; 4]; 3],
+}
+
+fn limits_out<S: Serializer>(limits: &[[f64; 4]; 3], s: S) -> Result<S::Ok, S::Error> {
+    limits
+        .map(|l| l.map(|x| x.is_finite().then_some(x)))
+        .serialize(s)
+}
+
+fn limits_in<'de, D: Deserializer<'de>>(d: D) -> Result<[[f64; 4]; 3], D::Error> {
+    let l = <[[Option<f64>; 4]; 3]>::deserialize(d)?;
+    Ok(l.map(|l| l.map(|x| x.unwrap_or(f64::INFINITY))))
 }
 
 impl Capability {
@@ -75,8 +87,8 @@ impl Capability {
     }
 }
 
-/// Running coverage count.
-#[derive(Clone, Debug)]
+/// Running coverage count; counts merge exactly ([`CoverageCounter::merge`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CoverageCounter {
     pub capability: Capability,
     pub n: u64,
@@ -122,6 +134,23 @@ impl CoverageCounter {
                 }
             }
         }
+    }
+
+    /// Add the counts of `other`, which must check the same actuator set.
+    pub fn merge(&mut self, other: &CoverageCounter) -> Result<(), String> {
+        let bits = |c: &Capability| c.limits.map(|l| l.map(f64::to_bits));
+        if bits(&self.capability) != bits(&other.capability) {
+            return Err("coverage counts of different actuator sets cannot be merged".into());
+        }
+        self.n += other.n;
+        self.covered += other.covered;
+        for j in 0..3 {
+            for c in 0..4 {
+                self.failures[j][c] += other.failures[j][c];
+                self.binding[j][c] += other.binding[j][c];
+            }
+        }
+        self.scale.merge(&other.scale).map_err(|e| e.to_string())
     }
 
     pub fn report(&self, target: f64) -> CoverageReport {

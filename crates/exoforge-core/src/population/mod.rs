@@ -7,7 +7,10 @@
 //! * [`evaluate_subject`]: one subject's requirements at hip, knee and ankle over a prepared
 //!   [`Cycle`] (the trial's scaled ground reaction or the support/swing model, no per-sample
 //!   allocation).
-//! * [`stats`]: streaming statistics (mean, SD, min, max, percentiles) with bounded memory.
+//! * [`stats`]: streaming, mergeable statistics (count, mean, SD, min, max, percentiles) with
+//!   bounded memory; [`stats::PopulationStats`] gathers a whole run (or one shard of it).
+//! * [`sketch`]: the mergeable quantile sketch (DDSketch, relative accuracy α) behind the
+//!   percentiles of large or merged runs.
 //! * [`coverage`]: the share of subjects an actuator set covers, the binding check, and the
 //!   requirement that covers a target share.
 //!
@@ -15,6 +18,7 @@
 
 pub mod coverage;
 pub mod sample;
+pub mod sketch;
 pub mod stats;
 
 use crate::anthropometry::{segment_parameters, BspTable, Segment, Sex, SubjectInput};
