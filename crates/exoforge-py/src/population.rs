@@ -1,17 +1,20 @@
-//! `exoforge.population(…)`: the study's `PopulationSetup` and `run_population`, the calls
-//! `exoforge population` makes, with the CLI's statistics (`metadata.statistics`: per group,
-//! per statistic, per metric) and coverage (`metadata.coverage`) as JSON.
+//! `exoforge.population(…)` and `exoforge.population_merge(…)`: the study's `PopulationSetup`,
+//! `run_population` (whole or one shard `I/N`) and `merge`, the calls `exoforge population
+//! [--shard I/N --part FILE]` and `exoforge population merge PARTS…` make. Each returns the
+//! mergeable part (the CLI's part-file JSON, so parts written by either merge with the other)
+//! and the CLI's statistics (`metadata.statistics`: per group, per statistic, per metric),
+//! percentile accuracy, coverage and shard, as JSON.
 
 use crate::study_args::{dynamics_mode, exo_spec};
-use crate::{detached, input_err, to_json};
+use crate::{detached, input_err, py_err, to_json};
 use exoforge_study::core::anthropometry::{BspModel, Sex};
-use exoforge_study::core::population::coverage::{Capability, CoverageCounter, CHECKS};
+use exoforge_study::core::population::coverage::{Capability, CHECKS};
 use exoforge_study::core::population::sample::Sampling;
-use exoforge_study::core::population::stats::GroupStats;
 use exoforge_study::core::population::{Scratch, Subject, JOINTS, METRIC_NAMES};
 use exoforge_study::io::population_data::read_subjects;
 use exoforge_study::population::{
-    fitted_model, run_population, PopulationSetup, SexChoice, SubjectSource,
+    fitted_model, merge, run_population, PopulationPart, PopulationSetup, SexChoice, Shard,
+    SubjectSource,
 };
 use exoforge_study::{MotionSpec, Study, StudyError, StudyOptions};
 use pyo3::prelude::*;
@@ -22,18 +25,20 @@ use std::path::PathBuf;
 /// The CLI's percentiles of every statistics block.
 const PERCENTILES: [f64; 5] = [0.05, 0.25, 0.5, 0.75, 0.95];
 
-/// The CLI's statistics: per group (and `all`), per statistic (N, mean, SD, min, max, P5…P95,
-/// covering P…, paper rule max + SD), per metric.
-fn statistics(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, target: f64) -> Value {
-    let mut out = Map::new();
-    for (name, g) in groups
+/// The CLI's statistics of a part: per group (and `all`), per statistic (N, mean, SD, min, max,
+/// P5…P95, covering P…, paper rule max + SD), per metric; and its percentile accuracy, coverage,
+/// subjects and shard.
+fn summary_json(part: &PopulationPart, target: f64) -> Value {
+    let mut ps = PERCENTILES.to_vec();
+    ps.push(target);
+    let summary = part.summary(&ps, target);
+    let mut statistics = Map::new();
+    for (name, sums) in summary
+        .groups
         .iter()
         .map(|(k, v)| (k.as_str(), v))
-        .chain([("all", all)])
+        .chain([("all", &summary.all)])
     {
-        let mut ps = PERCENTILES.to_vec();
-        ps.push(target);
-        let sums: Vec<_> = g.metrics.iter().map(|a| a.summary(&ps)).collect();
         let mut rows: Vec<(String, Vec<Value>)> = vec![
             ("N".into(), sums.iter().map(|s| json!(s.n)).collect()),
             ("mean".into(), sums.iter().map(|s| json!(s.mean)).collect()),
@@ -60,47 +65,67 @@ fn statistics(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, target: f
         let block: Map<String, Value> = rows
             .into_iter()
             .map(|(stat, values)| {
-                (
-                    stat,
-                    Value::Object(
-                        METRIC_NAMES
-                            .iter()
-                            .map(|k| k.to_string())
-                            .zip(values)
-                            .collect(),
-                    ),
-                )
+                let by_metric = METRIC_NAMES.iter().map(|k| k.to_string()).zip(values);
+                (stat, Value::Object(by_metric.collect()))
             })
             .collect();
-        out.insert(name.to_string(), Value::Object(block));
+        statistics.insert(name.to_string(), Value::Object(block));
     }
-    Value::Object(out)
+    let mut metadata = Map::new();
+    metadata.insert("statistics".into(), Value::Object(statistics));
+    metadata.insert(
+        "percentile_accuracy".into(),
+        serde_json::to_value(summary.percentile_accuracy).unwrap_or(Value::Null),
+    );
+    if let Some(cr) = &summary.coverage {
+        let failures: Map<String, Value> = JOINTS
+            .iter()
+            .enumerate()
+            .flat_map(|(j, name)| {
+                CHECKS
+                    .iter()
+                    .enumerate()
+                    .map(move |(k, check)| (format!("{name}_{check}"), json!(cr.failures[j][k])))
+            })
+            .collect();
+        let limits = part
+            .stats
+            .coverage
+            .as_ref()
+            .map(|c| c.capability.limits)
+            .unwrap_or([[f64::INFINITY; 4]; 3]);
+        metadata.insert(
+            "coverage".into(),
+            json!({
+                "n": cr.n,
+                "covered": cr.covered,
+                "share": cr.share,
+                "ci95": [cr.ci95_low, cr.ci95_high],
+                "binding_check": cr.binding_check,
+                "failures": failures,
+                "target_share": cr.target_share,
+                "scale_for_target": cr.scale_for_target,
+                "limits": limits.iter().map(|l| l.map(|x| if x.is_finite() { json!(x) } else { Value::Null })).collect::<Vec<_>>(),
+            }),
+        );
+    }
+    metadata.insert("subjects".into(), json!(summary.subjects));
+    metadata.insert(
+        "shard".into(),
+        json!({"index": part.shard.index, "count": part.shard.count, "start": part.subjects.start,
+               "end": part.subjects.end, "total": part.subjects.total}),
+    );
+    json!({"notes": part.notes, "metadata": metadata})
 }
 
-/// The CLI's coverage summary of an actuator set.
-fn coverage(c: &CoverageCounter, target: f64) -> Value {
-    let cr = c.report(target);
-    let failures: Map<String, Value> = JOINTS
-        .iter()
-        .enumerate()
-        .flat_map(|(j, name)| {
-            CHECKS
-                .iter()
-                .enumerate()
-                .map(move |(k, check)| (format!("{name}_{check}"), json!(cr.failures[j][k])))
-        })
-        .collect();
-    json!({
-        "n": cr.n,
-        "covered": cr.covered,
-        "share": cr.share,
-        "ci95": [cr.ci95_low, cr.ci95_high],
-        "binding_check": cr.binding_check,
-        "failures": failures,
-        "target_share": cr.target_share,
-        "scale_for_target": cr.scale_for_target,
-        "limits": c.capability.limits.iter().map(|l| l.map(|x| if x.is_finite() { json!(x) } else { Value::Null })).collect::<Vec<_>>(),
-    })
+fn check_coverage(share: f64) -> PyResult<()> {
+    if share > 0.0 && share < 1.0 {
+        Ok(())
+    } else {
+        Err(input_err(format!(
+            "coverage_share {share}; allowed: 0 < share < 1"
+        )))
+    }
 }
 
 /// An actuator set from a dict-like JSON text `{joint: {check: limit}}` (the CLI's
@@ -129,14 +154,14 @@ fn capability_from_limits(
     Ok(Capability { limits: out })
 }
 
-/// A population run (`exoforge population`): notes and `metadata` (statistics, coverage,
-/// subjects) as JSON.
+/// A population run (`exoforge population`), whole or shard `(I, N)`: `part` (the part file's
+/// JSON), notes and `metadata` (statistics, percentile accuracy, coverage, subjects, shard).
 #[pyfunction]
 #[pyo3(signature = (*, subjects=None, sample=None, seed=1, sex="both", male_share=0.5,
     source="nhanes", sampling="lognormal", group_by=None, skip_invalid=false,
     motion="winter-walking".to_string(), cycle_duration_s=None, toe_off_pct=None, mode="dynamic",
     exoskeleton=None, bsp="de-leva", actuators=None, actuators_for=None, coverage_share=0.95,
-    threads=None))]
+    shard=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn population(
     py: Python<'_>,
@@ -158,13 +183,15 @@ pub fn population(
     actuators: Option<BTreeMap<String, BTreeMap<String, f64>>>,
     actuators_for: Option<(String, f64, f64)>,
     coverage_share: f64,
+    shard: Option<(u64, u64)>,
     threads: Option<usize>,
 ) -> PyResult<String> {
-    if !(coverage_share > 0.0 && coverage_share < 1.0) {
-        return Err(input_err(format!(
-            "coverage_share {coverage_share}; allowed: 0 < share < 1"
-        )));
-    }
+    check_coverage(coverage_share)?;
+    let shard = shard
+        .map(|(i, n)| Shard::new(i, n))
+        .transpose()
+        .map_err(py_err)?
+        .unwrap_or(Shard::WHOLE);
     let study = Study {
         motion: MotionSpec {
             cycle_duration_s,
@@ -272,35 +299,55 @@ pub fn population(
         if let Some(c) = &cap {
             c.validate().map_err(StudyError::input)?;
         }
-        let run = run_population(
-            &setup,
-            &source,
-            cap,
-            threads,
-            &mut |_| Ok(()),
-            &mut |_, _| {},
-        )?;
-        Ok((run, notes))
+        let run = run_population(&setup, &source, cap, shard, threads, None, &mut |_, _| {})?;
+        let mut part = run.part;
+        part.notes = notes;
+        Ok((part, run.threads, run.elapsed_s))
     })?;
-    let (run, notes) = result;
-    let mut metadata = Map::new();
-    metadata.insert(
-        "statistics".into(),
-        statistics(&run.groups, &run.all, coverage_share),
-    );
-    if let Some(c) = &run.coverage {
-        metadata.insert("coverage".into(), coverage(c, coverage_share));
-    }
-    metadata.insert("subjects".into(), json!(run.subjects));
-    metadata.insert("run_time_s".into(), json!(run.elapsed_s));
-    to_json(&json!({
-        "notes": notes,
-        "threads": run.threads,
-        "metadata": metadata,
-    }))
+    let (part, threads, elapsed_s) = result;
+    let mut out = summary_json(&part, coverage_share);
+    out["part"] = json!(part.to_json());
+    out["threads"] = json!(threads);
+    out["run_time_s"] = json!(elapsed_s);
+    to_json(&out)
+}
+
+/// Merges the parts (part-file JSON texts) of every shard of one study, in any order: the
+/// whole population's part and statistics, as [`population`] returns them.
+#[pyfunction]
+#[pyo3(signature = (parts, *, coverage_share=0.95))]
+pub fn population_merge(
+    py: Python<'_>,
+    parts: Vec<String>,
+    coverage_share: f64,
+) -> PyResult<String> {
+    check_coverage(coverage_share)?;
+    let merged = detached(py, || {
+        let parts = parts
+            .iter()
+            .enumerate()
+            .map(|(k, text)| {
+                PopulationPart::from_json(text)
+                    .map_err(|e| StudyError::input(format!("part {k}: {e}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        merge(&parts).map_err(|e| {
+            let also = e
+                .also
+                .map_or(String::new(), |k| format!(" (also part {k})"));
+            match e.part {
+                Some(k) => StudyError::input(format!("part {k}: {}{also}", e.message)),
+                None => StudyError::input(e.message),
+            }
+        })
+    })?;
+    let mut out = summary_json(&merged, coverage_share);
+    out["part"] = json!(merged.to_json());
+    to_json(&out)
 }
 
 /// Adds the population functions to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(population, m)?)
+    m.add_function(wrap_pyfunction!(population, m)?)?;
+    m.add_function(wrap_pyfunction!(population_merge, m)?)
 }

@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -45,6 +45,7 @@ __all__ = [
     "hydraulic",
     "motion",
     "population",
+    "population_merge",
     "torques",
 ]
 
@@ -467,15 +468,19 @@ def hydraulic(
 
 
 class PopulationResult:
-    """Requirements over many people (``exoforge population``).
+    """Requirements over many people (``exoforge population``), or one shard of them.
 
     Attributes:
         statistics: ``{group: {statistic: {metric: value}}}``: groups ``female``, ``male``
             (or a subjects-file column) and ``all``; statistics N, mean, SD, min, max,
             P5…P95, ``covering P95``, ``paper rule max + SD``; metrics
             ``hip_peak_torque_Nm``, ``knee_rms_torque_Nm``, ``ankle_peak_power_W``, ….
+        percentile_accuracy: ``{"method": "exact"}`` or ``{"method": "sketch",
+            "relative_accuracy": α}`` (each percentile within α·|P| of the exact one).
         coverage: the actuator set's coverage (share, 95 % CI, binding check, scale), or None.
-        subjects: how many people.
+        subjects: how many people; shard: ``{index, count, start, end, total}``.
+        part: the mergeable statistics as the CLI's part-file JSON (``save`` writes it;
+            ``exoforge population merge`` and :func:`population_merge` read it).
     """
 
     def __init__(self, d: Dict[str, Any]):
@@ -483,12 +488,20 @@ class PopulationResult:
         self.notes: List[str] = d["notes"]
         self.metadata: Dict[str, Any] = d["metadata"]
         self.statistics: Dict[str, Dict[str, Dict[str, float]]] = self.metadata["statistics"]
+        self.percentile_accuracy: Dict[str, Any] = self.metadata["percentile_accuracy"]
         self.coverage: Optional[Dict[str, Any]] = self.metadata.get("coverage")
         self.subjects: int = self.metadata["subjects"]
+        self.shard: Dict[str, int] = self.metadata["shard"]
+        self.part: str = d["part"]
+
+    def save(self, path: PathLike) -> None:
+        """Writes the part file (the CLI's ``--part FILE``)."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.part)
 
     def to_dict(self) -> Dict[str, Any]:
-        """Notes and metadata (statistics, coverage, subjects) as in the CLI's JSON."""
-        return self._d
+        """Notes and metadata (statistics, coverage, subjects, shard) as in the CLI's JSON."""
+        return {"notes": self.notes, "metadata": self.metadata}
 
     def table(self) -> Table:
         """The CLI's table: a block of rows per group (``group``, ``statistic``, metrics…)."""
@@ -504,6 +517,10 @@ class PopulationResult:
         return self.table().to_pandas()
 
     as_dataframe = to_pandas
+
+    def __repr__(self) -> str:
+        sh = self.shard
+        return f"PopulationResult({self.subjects} subjects, shard {sh['index']}/{sh['count']})"
 
 
 def population(
@@ -524,6 +541,7 @@ def population(
     actuators: Optional[Mapping[str, Mapping[str, float]]] = None,
     actuators_for: Optional[Tuple[str, float, float]] = None,
     coverage: float = 0.95,
+    shard: Optional[Tuple[int, int]] = None,
     threads: Optional[int] = None,
 ) -> PopulationResult:
     """Joint requirements of many people (sampled or from a file), statistics per group, and
@@ -539,6 +557,8 @@ def population(
             "peak_speed_radps": …, "peak_power_W": …}, …}``; or actuators_for
             ``("male", 1.738, 85.0)``: a set sized exactly for that person.
         coverage: the target share of the covering requirement (0 < share < 1).
+        shard: ``(I, N)``: only shard I of N (contiguous subject indices, the same subjects as
+            in one run); merge the shards' results with :func:`population_merge`.
         threads: worker threads (default all cores).
     """
     m = as_motion(motion)
@@ -565,11 +585,34 @@ def population(
                 else {j: dict(v) for j, v in actuators.items()},
                 actuators_for=actuators_for,
                 coverage_share=coverage,
+                shard=None if shard is None else (int(shard[0]), int(shard[1])),
                 threads=threads,
             )
         )
     )
 
+
+
+def population_merge(
+    parts: Sequence[Union[PopulationResult, PathLike]], *, coverage: float = 0.95
+) -> PopulationResult:
+    """The statistics of the whole population from the results (or part files, or part JSON
+    texts) of every shard of one study, once each, in any order (``exoforge population merge``).
+
+    Counts, minima and maxima are exact, means and SDs those of one run to rounding; percentiles
+    as ``percentile_accuracy`` says. Parts of another study or a shard given twice raise
+    :class:`InputError`.
+    """
+    texts: List[str] = []
+    for p in parts:
+        if isinstance(p, PopulationResult):
+            texts.append(p.part)
+        elif isinstance(p, str) and p.lstrip().startswith("{"):
+            texts.append(p)
+        else:
+            with open(p, encoding="utf-8") as f:
+                texts.append(f.read())
+    return PopulationResult(json.loads(_native.population_merge(texts, coverage_share=coverage)))
 
 
 class Catalog:

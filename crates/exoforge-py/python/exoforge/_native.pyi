@@ -100,5 +100,7 @@ def population(
     actuators: Optional[Mapping[str, Mapping[str, float]]] = None,
     actuators_for: Optional[Tuple[str, float, float]] = None,
     coverage_share: float = 0.95,
+    shard: Optional[Tuple[int, int]] = None,
     threads: Optional[int] = None,
 ) -> str: ...
+def population_merge(parts: Sequence[str], *, coverage_share: float = 0.95) -> str: ...
