@@ -31,11 +31,12 @@ create_exception!(
     "Exoforge's own failure (the CLI's exit code 1)."
 );
 
-/// A study error as the Python exception of its kind.
+/// A study error as the Python exception of its kind, with the message as the CLI prints it
+/// (trailing line breaks of a TOML parser's message dropped).
 pub(crate) fn py_err(e: StudyError) -> PyErr {
     match e {
-        StudyError::Input(m) => InputError::new_err(m),
-        StudyError::Internal(m) => InternalError::new_err(m),
+        StudyError::Input(m) => InputError::new_err(m.trim_end().to_string()),
+        StudyError::Internal(m) => InternalError::new_err(m.trim_end().to_string()),
     }
 }
 
