@@ -29,8 +29,11 @@ use exoforge_core::exoskeleton::Exoskeleton;
 use exoforge_core::gait::cycle::Cycle;
 use exoforge_core::population::coverage::{Capability, CoverageCounter};
 use exoforge_core::population::sample::{PopulationModel, Sampling, SexModel};
+use exoforge_core::population::similarity::SimilarReference;
 use exoforge_core::population::stats::PopulationStats;
-use exoforge_core::population::{evaluate_subject, Scratch, Subject, SubjectResult};
+use exoforge_core::population::{
+    evaluate_subject, evaluate_subject_by_similarity, Scratch, Subject, SubjectResult,
+};
 use exoforge_io::population_data::{stature_mass_rows, PopulationSource};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -61,6 +64,9 @@ pub struct PopulationSetup {
     /// Male and female tables.
     pub tables: [BspTable; 2],
     pub exo: Option<Exoskeleton>,
+    /// Per table, the reference person whose torques every proportional subject's follow from
+    /// (exoforge_core::population::similarity); none with an exoskeleton.
+    pub references: [Option<SimilarReference>; 2],
     pub notes: Vec<String>,
 }
 
@@ -91,27 +97,54 @@ impl PopulationSetup {
                 e.worn_mass_kg()
             ));
         }
+        let tables = [
+            bundled_table(bsp, Sex::Male),
+            bundled_table(bsp, Sex::Female),
+        ];
+        let references = if exo.is_none() {
+            let reference = |k: usize, sex| {
+                SimilarReference::new(&tables[k], sex, &cycle).map_err(StudyError::internal)
+            };
+            [
+                Some(reference(0, Sex::Male)?),
+                Some(reference(1, Sex::Female)?),
+            ]
+        } else {
+            [None, None]
+        };
         Ok(PopulationSetup {
             cycle,
             ground,
-            tables: [
-                bundled_table(bsp, Sex::Male),
-                bundled_table(bsp, Sex::Female),
-            ],
+            tables,
             exo,
+            references,
             notes,
         })
     }
 
-    /// One subject's requirements.
+    /// The same setup evaluating every subject by its own RNEA (no similarity law): for
+    /// comparisons and benchmarks.
+    pub fn without_similarity(mut self) -> Self {
+        self.references = [None, None];
+        self
+    }
+
+    /// One subject's requirements: by the similarity law when the subject's chain is a scaled
+    /// copy of its table's reference, else by its own RNEA.
     pub fn evaluate(
         &self,
         subject: &Subject,
         scratch: &mut Scratch,
     ) -> Result<SubjectResult, StudyError> {
-        let table = &self.tables[usize::from(subject.sex == Sex::Female)];
-        evaluate_subject(subject, table, self.exo.as_ref(), &self.cycle, scratch)
-            .map_err(StudyError::input)
+        let k = usize::from(subject.sex == Sex::Female);
+        let table = &self.tables[k];
+        match &self.references[k] {
+            Some(r) if self.exo.is_none() => {
+                evaluate_subject_by_similarity(subject, table, r, &self.cycle, scratch)
+            }
+            _ => evaluate_subject(subject, table, self.exo.as_ref(), &self.cycle, scratch),
+        }
+        .map_err(StudyError::input)
     }
 }
 

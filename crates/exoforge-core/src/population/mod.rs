@@ -6,7 +6,8 @@
 //!   depend on the number of threads.
 //! * [`evaluate_subject`]: one subject's requirements at hip, knee and ankle over a prepared
 //!   [`Cycle`] (the trial's scaled ground reaction or the support/swing model, no per-sample
-//!   allocation).
+//!   allocation); [`evaluate_subject_by_similarity`]: the same through [`similarity`] (the RNEA
+//!   once per table, every proportional person by the exact scaling law).
 //! * [`stats`]: streaming, mergeable statistics (count, mean, SD, min, max, percentiles) with
 //!   bounded memory; [`stats::PopulationStats`] gathers a whole run (or one shard of it).
 //! * [`sketch`]: the mergeable quantile sketch (DDSketch, relative accuracy α) behind the
@@ -18,6 +19,7 @@
 
 pub mod coverage;
 pub mod sample;
+pub mod similarity;
 pub mod sketch;
 pub mod stats;
 
@@ -28,6 +30,7 @@ use crate::gait::phases::LegDynamics;
 use crate::spatial::Vec3;
 use crate::template::human::leg_chain;
 use serde::Serialize;
+use similarity::SimilarReference;
 
 /// The three joints, proximal to distal.
 pub const JOINTS: [&str; 3] = ["hip", "knee", "ankle"];
@@ -102,6 +105,9 @@ pub struct SubjectResult {
     pub segment_mass_kg: [f64; 3],
     /// Hip, knee, ankle.
     pub joints: [JointDemand; 3],
+    /// Whether the torques came from the similarity law ([`similarity`]) rather than this
+    /// subject's own RNEA.
+    pub by_similarity: bool,
 }
 
 /// Per-thread scratch: nothing subject-specific survives between subjects, but the torque
@@ -111,12 +117,37 @@ pub struct Scratch {
     torques: Vec<[f64; 3]>,
 }
 
-/// Segment parameters, leg chain (+ exoskeleton), torques over the cycle and requirements of one
-/// subject. Errors (impossible input) name the subject.
+/// Segment parameters, leg chain (+ exoskeleton), torques over the cycle (the RNEA at every
+/// sample) and requirements of one subject. Errors (impossible input) name the subject.
 pub fn evaluate_subject(
     subject: &Subject,
     table: &BspTable,
     exo: Option<&Exoskeleton>,
+    cycle: &Cycle,
+    scratch: &mut Scratch,
+) -> Result<SubjectResult, String> {
+    evaluate(subject, table, exo, None, cycle, scratch)
+}
+
+/// [`evaluate_subject`] without an exoskeleton, through `reference` (of the same table and
+/// cycle): when the subject's leg chain is a scaled copy of the reference's, its torques follow
+/// from the similarity law τ = μλ(τₛ + λτᵢ) ([`similarity`]; equal to its own RNEA up to
+/// rounding), else from its own RNEA.
+pub fn evaluate_subject_by_similarity(
+    subject: &Subject,
+    table: &BspTable,
+    reference: &SimilarReference,
+    cycle: &Cycle,
+    scratch: &mut Scratch,
+) -> Result<SubjectResult, String> {
+    evaluate(subject, table, None, Some(reference), cycle, scratch)
+}
+
+fn evaluate(
+    subject: &Subject,
+    table: &BspTable,
+    exo: Option<&Exoskeleton>,
+    reference: Option<&SimilarReference>,
     cycle: &Cycle,
     scratch: &mut Scratch,
 ) -> Result<SubjectResult, String> {
@@ -132,21 +163,43 @@ pub fn evaluate_subject(
     if let Some(exo) = exo {
         exo.apply(&mut chain).map_err(|e| who(&e))?;
     }
-    let gravity = Vec3::new(0.0, -crate::model::STANDARD_GRAVITY_MPS2, 0.0);
-    let mut leg = LegDynamics::new(&chain, gravity).map_err(|e| who(&e))?;
-    let worn_kg = exo.map_or(0.0, Exoskeleton::worn_mass_kg);
-    let scaling = cycle.ground_scaling(subject.body_mass_kg + worn_kg, &chain);
-    cycle.torques_into(&mut leg, scaling, &mut scratch.torques);
+    let similar = reference.and_then(|r| {
+        r.ratios(&chain, subject.stature_m, subject.body_mass_kg)
+            .map(|ratios| (r, ratios))
+    });
+    match similar {
+        Some((r, (mu, lambda))) => r.torques_into(mu, lambda, &mut scratch.torques),
+        None => {
+            let gravity = Vec3::new(0.0, -crate::model::STANDARD_GRAVITY_MPS2, 0.0);
+            let mut leg = LegDynamics::new(&chain, gravity).map_err(|e| who(&e))?;
+            let worn_kg = exo.map_or(0.0, Exoskeleton::worn_mass_kg);
+            let scaling = cycle.ground_scaling(subject.body_mass_kg + worn_kg, &chain);
+            cycle.torques_into(&mut leg, scaling, &mut scratch.torques);
+        }
+    }
+    let joints = demands(&scratch.torques, cycle).map_err(|k| {
+        format!(
+            "subject {}: the {} torque is not finite",
+            subject.id, JOINTS[k]
+        )
+    })?;
+    Ok(SubjectResult {
+        subject: subject.clone(),
+        segment_mass_kg,
+        joints,
+        by_similarity: similar.is_some(),
+    })
+}
+
+/// Peak |τ|, time-weighted RMS τ, peak |q̇| and peak |τ q̇| of each joint over the cycle
+/// (the definitions of [`crate::sizing::Requirements`]); `Err(joint)` if a torque is not
+/// finite.
+fn demands(torques: &[[f64; 3]], cycle: &Cycle) -> Result<[JointDemand; 3], usize> {
     let mut joints = [JointDemand::default(); 3];
     let total_w: f64 = cycle.weight_s.iter().sum();
     for (k, j) in joints.iter_mut().enumerate() {
         let mut sum_t2 = 0.0;
-        for ((t, state), w) in scratch
-            .torques
-            .iter()
-            .zip(&cycle.states)
-            .zip(&cycle.weight_s)
-        {
+        for ((t, state), w) in torques.iter().zip(&cycle.states).zip(&cycle.weight_s) {
             let tau = t[k];
             let qd = [state.hip.qd, state.knee.qd, state.ankle.qd][k];
             j.peak_torque_nm = j.peak_torque_nm.max(tau.abs());
@@ -156,17 +209,10 @@ pub fn evaluate_subject(
         }
         j.rms_torque_nm = (sum_t2 / total_w).sqrt();
         if !(j.peak_torque_nm.is_finite() && j.rms_torque_nm.is_finite()) {
-            return Err(format!(
-                "subject {}: the {} torque is not finite",
-                subject.id, JOINTS[k]
-            ));
+            return Err(k);
         }
     }
-    Ok(SubjectResult {
-        subject: subject.clone(),
-        segment_mass_kg,
-        joints,
-    })
+    Ok(joints)
 }
 
 /// The names of the per-subject metrics, units in the names, in the order of [`metrics`].

@@ -354,6 +354,8 @@ pub struct PopulationStats {
     pub groups: BTreeMap<String, GroupStats>,
     pub all: GroupStats,
     pub coverage: Option<CoverageCounter>,
+    /// Subjects whose torques came from the similarity law rather than their own RNEA.
+    pub by_similarity: u64,
 }
 
 impl PopulationStats {
@@ -362,6 +364,7 @@ impl PopulationStats {
             groups: BTreeMap::new(),
             all: GroupStats::new(),
             coverage,
+            by_similarity: 0,
         }
     }
 
@@ -381,6 +384,7 @@ impl PopulationStats {
         if let Some(c) = &mut self.coverage {
             c.push(r);
         }
+        self.by_similarity += u64::from(r.by_similarity);
     }
 
     /// Subjects counted.
@@ -392,6 +396,7 @@ impl PopulationStats {
     pub fn merge(&mut self, other: &PopulationStats) -> Result<(), String> {
         let e = |e: SketchError| e.to_string();
         self.all.merge(&other.all).map_err(e)?;
+        self.by_similarity += other.by_similarity;
         for (name, g) in &other.groups {
             match self.groups.get_mut(name) {
                 Some(mine) => mine.merge(g).map_err(e)?,
