@@ -7,7 +7,7 @@ JSON, a few hundred kB). The client merges the parts (``exoforge.population_merg
 minima, maxima and coverage exact, means and SDs those of one run to rounding, percentiles as
 the result's ``percentile_accuracy`` says. Dask schedules; Exoforge computes.
 
-On this machine (a two-worker ``LocalCluster``, one thread per worker)::
+On this machine (a two-worker ``LocalCluster``, one thread per worker, one shard each)::
 
     python dask_population.py --people 1000000
 
@@ -20,6 +20,7 @@ On a real cluster, the scheduler's address is the only change (every worker need
 from __future__ import annotations
 
 import argparse
+import importlib
 import time
 from typing import Any, Dict, Optional
 
@@ -64,7 +65,7 @@ def run(client, people: int, shards: int, seed: int = 1, threads: Optional[int] 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--people", type=int, default=1_000_000)
-    ap.add_argument("--shards", type=int, default=None, help="tasks (default: 4 per worker thread)")
+    ap.add_argument("--shards", type=int, default=None, help="tasks (default: one per worker thread)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--scheduler", default=None, help="address of a running scheduler (default: a LocalCluster here)")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster workers (processes, one thread each)")
@@ -81,16 +82,23 @@ def main() -> None:
         client = Client(cluster)
     try:
         threads = sum(client.nthreads().values())
-        shards = args.shards or 4 * threads
+        # One shard per worker thread: a shard of fewer than 200 000 people per group keeps
+        # their values for exact percentiles (exoforge_core::population::stats::EXACT_CAP),
+        # which costs time the merge (sketch percentiles) does not use.
+        shards = args.shards or threads
         options: Dict[str, Any] = {}
         if args.actuators_for:
             sex, h, m = args.actuators_for.split(",")
             options["actuators_for"] = (sex, float(h), float(m))
+        # Each worker imports the package once (a cluster's start-up cost, timed apart).
+        started = time.perf_counter()
+        client.run(importlib.import_module, "exoforge")
+        warm = time.perf_counter() - started
         started = time.perf_counter()
         result = run(client, args.people, shards, seed=args.seed, threads=1, **options)
         elapsed = time.perf_counter() - started
         hip = result.statistics["all"]
-        print(f"{result.subjects} people in {shards} shards on {threads} worker thread(s): {elapsed:.2f} s")
+        print(f"{result.subjects} people in {shards} shards on {threads} worker thread(s): {elapsed:.2f} s (+ {warm:.2f} s importing exoforge on the workers)")
         print(f"percentiles: {result.percentile_accuracy}")
         for stat in ("mean", "SD", "P50", "P95", "max"):
             print(f"  hip peak torque {stat}: {hip[stat]['hip_peak_torque_Nm']:.3f} N·m")
