@@ -587,6 +587,14 @@ fn statistics_report(part: &PopulationPart, target: f64) -> Report {
             exoforge_study::core::population::stats::EXACT_CAP
         ),
     });
+    let by_similarity = part.stats.by_similarity;
+    report.note(format!(
+        "torques: {by_similarity} of {} subjects by the similarity law τ = μλ(τs + λτi) from one RNEA reference person per table (exact up to rounding; docs/population.md), the rest by their own RNEA",
+        summary.subjects
+    ));
+    report
+        .metadata
+        .insert("subjects_by_similarity".into(), json!(by_similarity));
     report.metadata.insert(
         "percentile_accuracy".into(),
         serde_json::to_value(summary.percentile_accuracy).expect("serializes"),
