@@ -1,36 +1,14 @@
-//! `exoforge.control.simulate(…)`: the scenario's cycloid experiments, the calls `exoforge
-//! control simulate` makes (`Scenario::run_experiment`, `gravity_residual` of
-//! `exoforge_study::core::control`), in the CLI's JSON layout (`metadata`: experiments,
+//! `exoforge.control.simulate(…)`: the scenario's cycloid experiments through the study's one
+//! control pipeline (`exoforge_study::control::simulate`, as `exoforge control simulate`), in
+//! the CLI's JSON layout (`metadata`: experiments,
 //! gravity check, weight support, integration) plus each experiment's full time series.
 
 use crate::{detached, to_json};
-use exoforge_study::core::control::config::{ControlConfig, ExperimentRun, Scenario};
-use exoforge_study::core::control::metrics::gravity_residual;
+use exoforge_study::core::control::config::ExperimentRun;
 use exoforge_study::core::control::sim::CHANNELS;
-use exoforge_study::StudyError;
 use pyo3::prelude::*;
 use serde_json::{json, Map, Value};
-use std::path::{Path, PathBuf};
-
-fn load(path: &Path, force: bool) -> Result<Scenario, StudyError> {
-    let text = exoforge_study::io::input::read_text(path)
-        .map_err(|e| StudyError::input(format!("--config {e}")))?;
-    let config: ControlConfig =
-        toml::from_str(&text).map_err(|e| StudyError::input(format!("{}: {e}", path.display())))?;
-    config
-        .build(force)
-        .map_err(|e| StudyError::input(format!("{}: {e}", path.display())))
-}
-
-/// RMS of the torque on the joint (N·m) over a run, per actuated joint (as the CLI).
-fn rms_joint_torque(run: &ExperimentRun) -> Vec<f64> {
-    (0..run.log.data.len())
-        .map(|j| {
-            let v = run.log.channel(j, 5);
-            (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
-        })
-        .collect()
-}
+use std::path::PathBuf;
 
 /// Every recorded sample of a run, one array per column (`time_s`, `<joint>_<channel>`,
 /// the command's unit in its name), as the CLI's `--series` columns.
@@ -61,59 +39,14 @@ pub fn control_simulate(
     experiment: Option<String>,
     force: bool,
 ) -> PyResult<String> {
-    let (scenario, runs, rms, rms_unsupported, gravity) = detached(py, || {
-        let scenario = load(&config, force)?;
-        let indices: Vec<usize> = match &experiment {
-            Some(name) => vec![scenario
-                .experiments
-                .iter()
-                .position(|e| &e.name == name)
-                .ok_or_else(|| {
-                    StudyError::input(format!(
-                        "--experiment {name}: unknown; the file has: {}",
-                        scenario
-                            .experiments
-                            .iter()
-                            .map(|e| e.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ))
-                })?],
-            None => (0..scenario.experiments.len()).collect(),
-        };
-        if indices.is_empty() {
-            return Err(StudyError::input(format!(
-                "{}: no [[experiment]] to simulate",
-                config.display()
-            )));
-        }
-        let input =
-            |e: exoforge_study::core::control::ControlError| StudyError::input(e.to_string());
-        let runs: Vec<ExperimentRun> = indices
-            .iter()
-            .map(|&i| scenario.run_experiment(i, 1))
-            .collect::<Result<_, _>>()
-            .map_err(input)?;
-        let rms: Vec<Vec<f64>> = runs.iter().map(rms_joint_torque).collect();
-        let sim = &scenario.simulator;
-        let rms_unsupported = if sim.has_support() {
-            let mut bare = scenario.clone();
-            bare.simulator = sim.without_support();
-            Some(
-                indices
-                    .iter()
-                    .map(|&i| bare.run_experiment(i, 1).map(|r| rms_joint_torque(&r)))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(input)?,
-            )
-        } else {
-            None
-        };
-        let gravity = match &scenario.gravity_check {
-            Some((poses, hold)) => Some(gravity_residual(sim, poses, *hold).map_err(input)?),
-            None => None,
-        };
-        Ok((scenario, runs, rms, rms_unsupported, gravity))
+    let exoforge_study::control::ControlRun {
+        scenario,
+        runs,
+        rms_joint_torque_nm: rms,
+        rms_joint_torque_without_support_nm: rms_unsupported,
+        gravity,
+    } = detached(py, || {
+        exoforge_study::control::simulate(&config, experiment.as_deref(), force)
     })?;
     let sim = &scenario.simulator;
     let mut metadata = Map::new();

@@ -163,17 +163,18 @@ impl StudyArgs {
     ) -> PyResult<Self> {
         let method = match method {
             "exoforge" => TorqueMethod::Exoforge,
+            "support-swing" => TorqueMethod::SupportSwing,
             "kavalieros2022" => TorqueMethod::Kavalieros2022,
             other => {
                 return Err(input_err(format!(
-                    "method '{other}'; allowed: exoforge, kavalieros2022"
+                    "method '{other}'; allowed: exoforge, support-swing, kavalieros2022"
                 )))
             }
         };
         // The paper's equations are static (as the CLI).
         let mode = match method {
             TorqueMethod::Kavalieros2022 => DynamicsMode::Static,
-            TorqueMethod::Exoforge => dynamics_mode(mode)?,
+            TorqueMethod::Exoforge | TorqueMethod::SupportSwing => dynamics_mode(mode)?,
         };
         Ok(StudyArgs {
             study: Study {

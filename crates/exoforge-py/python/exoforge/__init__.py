@@ -232,7 +232,7 @@ def torques(
             (default ``"winter-walking"``).
         exoskeleton: an exoskeleton TOML file, ``"example"`` for the bundled example, or None.
         mode: ``"dynamic"`` or ``"static"``.
-        method: ``"exoforge"`` or ``"kavalieros2022"`` (the paper's printed equations).
+        method: ``"exoforge"`` (measured GRF, else estimated from the kinematics), ``"support-swing"`` (the paper's model) or ``"kavalieros2022"`` (the paper's printed equations).
     """
     study = _study(person, motion, exoskeleton, mode, method)
     return TorqueResult(json.loads(_native.torques(study)))
