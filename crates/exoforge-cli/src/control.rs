@@ -729,49 +729,9 @@ fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
 
 mod plot {
     use crate::error::CliError;
-    use plotters::prelude::*;
+    pub use exoforge_present::plot::{Series, COLORS};
 
-    pub struct Series<'a> {
-        pub label: String,
-        pub points: Vec<(f64, f64)>,
-        pub color: &'a RGBColor,
-    }
-
-    pub const COLORS: [RGBColor; 6] = [
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(255, 127, 14),
-        RGBColor(148, 103, 189),
-        RGBColor(23, 190, 207),
-    ];
-
-    fn err(e: impl std::fmt::Display) -> CliError {
-        CliError::internal(format!("plot: {e}"))
-    }
-
-    fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
-        let mut x = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut y = (f64::INFINITY, f64::NEG_INFINITY);
-        for s in series {
-            for &(a, b) in &s.points {
-                if a.is_finite() && b.is_finite() {
-                    x = (x.0.min(a), x.1.max(a));
-                    y = (y.0.min(b), y.1.max(b));
-                }
-            }
-        }
-        if !x.0.is_finite() {
-            return ((0.0, 1.0), (0.0, 1.0));
-        }
-        let pad = ((y.1 - y.0) * 0.05).max(1e-6);
-        if x.1 <= x.0 {
-            x.1 = x.0 + 1.0;
-        }
-        (x, (y.0 - pad, y.1 + pad))
-    }
-
-    /// A line chart as an SVG string; `log_x` for Bode plots.
+    /// The presentation kit's line chart; `log_x` for Bode plots.
     pub fn lines(
         title: &str,
         x_label: &str,
@@ -779,68 +739,12 @@ mod plot {
         series: &[Series],
         log_x: bool,
     ) -> Result<String, CliError> {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (760, 300)).into_drawing_area();
-            root.fill(&WHITE).map_err(err)?;
-            let ((x0, x1), (y0, y1)) = bounds(series);
-            let mut builder = ChartBuilder::on(&root);
-            builder
-                .caption(title, ("sans-serif", 16))
-                .margin(12)
-                .x_label_area_size(36)
-                .y_label_area_size(60);
-            macro_rules! draw {
-                ($chart:expr) => {{
-                    let mut chart = $chart;
-                    chart
-                        .configure_mesh()
-                        .x_desc(x_label)
-                        .y_desc(y_label)
-                        .draw()
-                        .map_err(err)?;
-                    for s in series {
-                        let color = *s.color;
-                        chart
-                            .draw_series(LineSeries::new(
-                                s.points
-                                    .iter()
-                                    .copied()
-                                    .filter(|p| p.0.is_finite() && p.1.is_finite()),
-                                color.stroke_width(2),
-                            ))
-                            .map_err(err)?
-                            .label(s.label.clone())
-                            .legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                            });
-                    }
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK)
-                        .draw()
-                        .map_err(err)?;
-                }};
-            }
-            if log_x {
-                draw!(builder
-                    .build_cartesian_2d((x0.max(1e-3)..x1).log_scale(), y0..y1)
-                    .map_err(err)?);
-            } else {
-                draw!(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
-            }
-            root.present().map_err(err)?;
-        }
-        Ok(svg)
+        exoforge_present::plot::lines(title, x_label, y_label, series, log_x)
+            .map_err(|e| CliError::internal(e.to_string()))
     }
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+use exoforge_present::escape;
 
 fn html_page(title: &str, body: &str) -> String {
     format!(

@@ -14,6 +14,7 @@ mod motion;
 mod person;
 mod population;
 mod report;
+mod serve;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -57,6 +58,8 @@ enum Command {
     Hydraulic(hydraulic::HydraulicArgs),
     /// Populations: requirements over many people, group statistics, coverage of an actuator set.
     Population(population::PopulationArgs),
+    /// The local web studio over the study library (http://127.0.0.1:8750/).
+    Serve(serve::ServeArgs),
 }
 
 fn run(cli: &Cli) -> Result<(), CliError> {
@@ -70,6 +73,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Control(a) => control::run(a)?,
         Command::Hydraulic(a) => hydraulic::run(a)?,
         Command::Population(a) => population::run(a)?,
+        Command::Serve(a) => serve::run(a)?,
     };
     let text = report.render(cli.format);
     if cli.format == Format::Csv {

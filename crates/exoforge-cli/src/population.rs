@@ -515,57 +515,18 @@ fn histogram_svg(
     acc: &exoforge_study::core::population::stats::Accumulator,
     title: &str,
 ) -> String {
-    const W: f64 = 360.0;
-    const H: f64 = 180.0;
-    const PAD: f64 = 30.0;
     let ps: Vec<f64> = (0..=20).map(|k| 0.01 + 0.98 * k as f64 / 20.0).collect();
     let q = acc.percentiles(&ps);
-    let (lo, hi) = (q[0], q[20]);
-    let span = (hi - lo).max(1e-12);
-    let densities: Vec<f64> = q
-        .windows(2)
-        .map(|w| 0.049 / (w[1] - w[0]).max(span * 1e-6))
-        .collect();
-    let top = densities.iter().cloned().fold(0.0, f64::max).max(1e-300);
-    let x = |v: f64| PAD + (v - lo) / span * (W - 2.0 * PAD);
-    let mut svg = format!(
-        r#"<svg class="histogram" xmlns="http://www.w3.org/2000/svg" width="{W}" height="{}" viewBox="0 0 {W} {}"><text x="{}" y="14" font-size="12" text-anchor="middle">{}</text>"#,
-        H + 20.0,
-        H + 20.0,
-        W / 2.0,
-        escape(title)
-    );
-    for (k, d) in densities.iter().enumerate() {
-        let (x0, x1) = (x(q[k]), x(q[k + 1]));
-        let h = d / top * (H - 2.0 * PAD);
-        svg += &format!(
-            r##"<rect x="{x0:.2}" y="{:.2}" width="{:.2}" height="{h:.2}" fill="#4a7fb5" stroke="#fff" stroke-width="0.5"/>"##,
-            H - PAD - h,
-            (x1 - x0).max(0.5)
-        );
-    }
-    for (p, label) in [(0.05, "P5"), (0.5, "P50"), (0.95, "P95")] {
-        let v = acc.percentile(p);
-        svg += &format!(
-            r##"<line x1="{0:.2}" x2="{0:.2}" y1="{1}" y2="{2}" stroke="#c0392b"/><text x="{0:.2}" y="{3}" font-size="10" text-anchor="middle">{label} {v:.0}</text>"##,
-            x(v),
-            PAD,
-            H - PAD,
-            PAD - 4.0
-        );
-    }
-    let (right, axis, labels) = (W - PAD, H - PAD, H - PAD + 14.0);
-    svg += &format!(
-        r#"<line x1="{PAD}" x2="{right}" y1="{axis}" y2="{axis}" stroke="black"/><text x="{PAD}" y="{labels}" font-size="10">{lo:.0}</text><text x="{right}" y="{labels}" font-size="10" text-anchor="end">{hi:.0}</text></svg>"#
-    );
-    svg
+    let quantiles: [f64; 21] = std::array::from_fn(|k| q[k]);
+    let marks = [0.05, 0.5, 0.95].map(|p| acc.percentile(p));
+    exoforge_present::plot::histogram(
+        title,
+        &quantiles,
+        &[("P5", marks[0]), ("P50", marks[1]), ("P95", marks[2])],
+    )
 }
 
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+use exoforge_present::escape;
 
 /// The population section: the statistics table and one row of histograms per group.
 fn html_report(groups: &BTreeMap<String, GroupStats>, all: &GroupStats, report: &Report) -> String {

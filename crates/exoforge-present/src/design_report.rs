@@ -1,0 +1,233 @@
+//! The self-contained HTML report of a design run (`exoforge design --report FILE`, the
+//! studio's report download): inline CSS and SVG plots, no external resources, and a tiny
+//! inline script that counts the plots into `<body data-plots>` (checked by tools/report_check).
+//!
+//! Figures: `#plot-torque` torque vs % gait cycle without the exoskeleton, with it but without
+//! actuators, and with the chosen actuators; `#plot-operating-points` each chosen motor's
+//! (ω_m, τ_m) points over its torque–speed envelope; `#plot-mass-margin` every candidate's mass
+//! vs smallest margin with the Pareto front.
+
+use crate::escape as esc;
+use crate::plot::{self, CandidateGroup, RGBColor, Series, COLORS};
+use exoforge_study::core::sizing::{CheckStatus, JointProfile};
+use exoforge_study::design::DesignRun;
+
+fn or_error(r: Result<String, plot::PlotError>) -> String {
+    r.unwrap_or_else(|e| format!("<p class=\"err\">plot failed: {}</p>", esc(&e.to_string())))
+}
+
+/// One row per stride sample's torque (N·m) of `p` against % of the gait cycle.
+fn torque_points(pct: &[f64], p: &JointProfile) -> Vec<(f64, f64)> {
+    pct.iter().copied().zip(p.torque_nm.iter().copied()).collect()
+}
+
+/// Each design joint's candidates as mass-vs-margin groups (one marker per 10 g × 0.01 margin
+/// cell keeps the SVG small), with the Pareto front of the passing ones.
+pub fn candidate_groups(d: &DesignRun) -> Vec<CandidateGroup> {
+    let it = &d.outcome.iterations[d.outcome.verified_in];
+    d.model
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| {
+            let sel = &it.selections[k];
+            let (mut passing, mut rejected) = (Vec::new(), Vec::new());
+            let mut seen = std::collections::HashSet::new();
+            for c in &sel.candidates {
+                let cell = (
+                    c.passed,
+                    (c.mass_kg.unwrap_or(0.0) * 100.0).round() as i64,
+                    (c.min_margin.clamp(-1.0, 1.0) * 100.0).round() as i64,
+                );
+                if !seen.insert(cell) {
+                    continue;
+                }
+                if let Some(mass) = c.mass_kg {
+                    let p = (mass, c.min_margin.clamp(-1.0, 1.0));
+                    if c.passed {
+                        passing.push(p);
+                    } else if c.min_margin.is_finite() {
+                        rejected.push(p);
+                    }
+                }
+            }
+            let mut pareto: Vec<(f64, f64)> = sel
+                .pareto()
+                .iter()
+                .filter_map(|&i| {
+                    let c = &sel.candidates[i];
+                    c.mass_kg.map(|m| (m, c.min_margin.clamp(-1.0, 1.0)))
+                })
+                .collect();
+            pareto.sort_by(|a, b| a.0.total_cmp(&b.0));
+            CandidateGroup {
+                name: j.name.clone(),
+                color: COLORS[k % 3],
+                passing,
+                rejected,
+                pareto,
+            }
+        })
+        .collect()
+}
+
+/// Per design joint, the torque-demand chart (without the exoskeleton, without actuators, with
+/// the chosen actuators) as SVG.
+pub fn torque_charts(d: &DesignRun) -> Vec<String> {
+    let fractions = d.cycle_fractions();
+    d.model
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| {
+            let pct: Vec<f64> = fractions.iter().map(|f| 100.0 * f).take(d.bare[k].len()).collect();
+            let grey = RGBColor(120, 120, 120);
+            let series = [
+                Series { label: "without the exoskeleton".into(), points: torque_points(&pct, &d.bare[k]), color: &grey },
+                Series { label: "exoskeleton without actuators".into(), points: torque_points(&pct, &d.without_actuators[k]), color: &COLORS[0] },
+                Series { label: "with the chosen actuators".into(), points: torque_points(&pct, &d.with_design[k]), color: &COLORS[1] },
+            ];
+            or_error(plot::lines(
+                &format!("{}: actuator torque demand over the gait cycle", j.name),
+                "% of the gait cycle",
+                "torque (N·m)",
+                &series,
+                false,
+            ))
+        })
+        .collect()
+}
+
+/// Per design joint, the chosen motor's operating points over its envelope as SVG (a message
+/// where nothing passes).
+pub fn operating_charts(d: &DesignRun) -> Vec<String> {
+    d.model
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| match d.operating_points(k) {
+            Some(op) => or_error(plot::operating_points(
+                &format!("{}: {} operating points", j.name, op.candidate),
+                &op.points,
+                op.envelope,
+                op.continuous_torque_nm,
+            )),
+            None => format!(
+                "<p class=\"err\">{}: no candidate passes; nothing to plot</p>",
+                esc(&j.name)
+            ),
+        })
+        .collect()
+}
+
+/// The mass-vs-margin scatter of every joint's candidates with their Pareto fronts.
+pub fn mass_margin_chart(d: &DesignRun) -> String {
+    or_error(plot::mass_margin(
+        "Candidates: actuator mass vs smallest margin",
+        &candidate_groups(d),
+    ))
+}
+
+/// The check status as the report prints it.
+pub fn status_name(s: CheckStatus) -> &'static str {
+    match s {
+        CheckStatus::Pass => "pass",
+        CheckStatus::Fail => "FAIL",
+        CheckStatus::NotChecked => "not checked",
+        CheckStatus::MissingData => "missing data",
+        CheckStatus::NotApplicable => "n/a",
+    }
+}
+
+/// The whole report.
+pub fn render(d: &DesignRun) -> String {
+    let m = &d.model;
+    let torque_svgs = torque_charts(d).concat();
+    let op_svgs = operating_charts(d).concat();
+    let scatter = mass_margin_chart(d);
+    let finals = d.final_evaluations();
+    // Tables.
+    let mut design_rows = String::new();
+    let mut check_tables = String::new();
+    for (k, j) in m.joints.iter().enumerate() {
+        let r = d.with_design[k].requirements();
+        let r0 = d.without_actuators[k].requirements();
+        let name = d.outcome.design[k].map_or("none passes".into(), |c| d.parts.candidate_name(&c));
+        let mass = d.outcome.design[k]
+            .and_then(|c| c.mass_kg)
+            .map_or("—".into(), |m| format!("{m:.3}"));
+        design_rows += &format!(
+            "<tr><td>{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.1}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&j.name), r0.peak_torque_nm, r.peak_torque_nm, r.rms_torque_nm, r.cube_mean_torque_nm,
+            r.peak_speed_radps, r.peak_power_w, esc(&name), mass
+        );
+        if let (Some(c), Some(_)) = (d.outcome.design[k], finals[k]) {
+            let e = d.parts.evaluation(&d.with_design[k], &c, &d.settings);
+            check_tables += &format!("<h3>{}: {}</h3>\n<table><tr><th>check</th><th>status</th><th>value</th><th>limit</th><th>margin</th><th>unit</th><th>note</th></tr>\n", esc(&j.name), esc(&name));
+            for ch in &e.checks {
+                let f = |v: Option<f64>| {
+                    v.filter(|x| x.is_finite())
+                        .map_or("—".into(), |x| format!("{x:.4}"))
+                };
+                let st = status_name(ch.status);
+                let note = if ch.missing.is_empty() {
+                    ch.note.to_string()
+                } else {
+                    format!("lacks {}. {}", ch.missing, ch.note)
+                };
+                check_tables += &format!(
+                    "<tr><td>{}</td><td>{st}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                    ch.name, f(ch.value), f(ch.limit), f(ch.margin), esc(ch.unit), esc(&note)
+                );
+            }
+            check_tables += "</table>\n";
+        }
+    }
+    let notes: String = m
+        .notes
+        .iter()
+        .map(|n| format!("<li>{}</li>", esc(n)))
+        .collect();
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>Exoforge design report</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; color: #222; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
+td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: right; }}
+th {{ background: #f0f0f0; }}
+figure {{ margin: 1em 0; }}
+.err {{ color: #b00; }}
+</style></head>
+<body data-plots="0">
+<h1>Exoforge drivetrain design</h1>
+<p>{exo} on {motion}; catalog: {cat}; mass feedback: {status:?}, {iters} iterations, design {verified} every check with its own mass on the model.</p>
+<ul>{notes}</ul>
+<h2>Requirements and choice</h2>
+<table><tr><th>joint</th><th>peak without actuators (N·m)</th><th>peak (N·m)</th><th>RMS (N·m)</th><th>cube mean (N·m)</th><th>peak speed (rad/s)</th><th>peak power (W)</th><th>motor + gearbox</th><th>mass (kg)</th></tr>
+{design_rows}</table>
+<h2>Torque over the gait cycle</h2>
+<figure id="plot-torque" class="plot">{torque_svgs}<figcaption>Actuator torque demand (assistance and safety factor applied) without the exoskeleton, with the exoskeleton's frame and payload, and with the chosen actuators on the model.</figcaption></figure>
+<h2>Motor operating points</h2>
+<figure id="plot-operating-points" class="plot">{op_svgs}<figcaption>Every sample's (ω_m, τ_m) of the chosen motor; red: |τ/T_s + ω/ω₀| = 1 at the supply voltage; blue: ± max. continuous torque.</figcaption></figure>
+<h2>Candidates</h2>
+<figure id="plot-mass-margin" class="plot">{scatter}<figcaption>Every motor × gearbox with a known mass: mass vs smallest margin.</figcaption></figure>
+<h2>Checks of the chosen parts</h2>
+{check_tables}
+<script>
+document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
+</script>
+</body></html>
+"#,
+        exo = esc(&m.exo.name),
+        motion = esc(&m.prepared.motion.motion().name),
+        cat = esc(&d.parts.source),
+        status = d.outcome.status,
+        iters = d.outcome.iterations.len(),
+        verified = if d.outcome.verified {
+            "passes"
+        } else {
+            "does NOT pass"
+        },
+    )
+}
