@@ -4,6 +4,7 @@
 window.__exoforge = { errors: [], timings: [] };
 window.addEventListener("error", (e) => window.__exoforge.errors.push(String(e.message)));
 window.addEventListener("unhandledrejection", (e) => window.__exoforge.errors.push(String(e.reason)));
+document.addEventListener("securitypolicyviolation", (e) => window.__exoforge.errors.push("CSP: " + e.violatedDirective + " " + e.blockedURI));
 
 const $ = (sel, root) => (root || document).querySelector(sel);
 const $$ = (sel, root) => Array.from((root || document).querySelectorAll(sel));
@@ -100,6 +101,8 @@ document.addEventListener("submit", async (e) => {
   const res = await post(p[0], new FormData(f));
   $("#" + p[1]).innerHTML = await res.text();
   if (f.id === "population-form") pollPopulation();
+  // A changed catalog changes the candidates: the study is re-run on it.
+  if (res.ok && f.id.startsWith("catalog-")) { await recompute(); return; }
   bump();
 });
 
@@ -151,6 +154,7 @@ document.addEventListener("click", async (e) => {
     d.append("key", t.dataset.key);
     const res = await post("/catalog/remove", d);
     $("#catalog-panel").innerHTML = await res.text();
+    if (res.ok) { await recompute(); return; }
     bump();
   } else if (t.dataset.load) {
     const res = await fetch(t.dataset.load);

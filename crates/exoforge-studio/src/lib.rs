@@ -263,7 +263,7 @@ async fn index(State(s): State<Shared>, Query(q): Query<IndexQuery>) -> Response
                     Ok(e) => {
                         let e = Arc::new(e);
                         studio.set_current(e.clone());
-                        (form, Some(e), None)
+                        (e.form.clone(), Some(e), None)
                     }
                     Err(err) => (form, studio.current(), Some(err)),
                 }
