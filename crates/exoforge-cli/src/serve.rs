@@ -40,7 +40,10 @@ pub fn run(args: &ServeArgs) -> Result<Report, CliError> {
     }
     let upload_dir = std::env::temp_dir().join(format!("exoforge-studio-{}", std::process::id()));
     std::fs::create_dir_all(&upload_dir).map_err(|e| {
-        CliError::input(format!("{}: cannot create the upload folder: {e}", upload_dir.display()))
+        CliError::input(format!(
+            "{}: cannot create the upload folder: {e}",
+            upload_dir.display()
+        ))
     })?;
     let config = exoforge_studio::Config {
         catalog: CatalogChoice::from_args(args.catalog.clone(), false)?,

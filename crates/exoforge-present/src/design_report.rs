@@ -18,7 +18,10 @@ fn or_error(r: Result<String, plot::PlotError>) -> String {
 
 /// One row per stride sample's torque (N·m) of `p` against % of the gait cycle.
 fn torque_points(pct: &[f64], p: &JointProfile) -> Vec<(f64, f64)> {
-    pct.iter().copied().zip(p.torque_nm.iter().copied()).collect()
+    pct.iter()
+        .copied()
+        .zip(p.torque_nm.iter().copied())
+        .collect()
 }
 
 /// Each design joint's candidates as mass-vs-margin groups (one marker per 10 g × 0.01 margin
@@ -80,12 +83,28 @@ pub fn torque_charts(d: &DesignRun) -> Vec<String> {
         .iter()
         .enumerate()
         .map(|(k, j)| {
-            let pct: Vec<f64> = fractions.iter().map(|f| 100.0 * f).take(d.bare[k].len()).collect();
+            let pct: Vec<f64> = fractions
+                .iter()
+                .map(|f| 100.0 * f)
+                .take(d.bare[k].len())
+                .collect();
             let grey = RGBColor(120, 120, 120);
             let series = [
-                Series { label: "without the exoskeleton".into(), points: torque_points(&pct, &d.bare[k]), color: &grey },
-                Series { label: "exoskeleton without actuators".into(), points: torque_points(&pct, &d.without_actuators[k]), color: &COLORS[0] },
-                Series { label: "with the chosen actuators".into(), points: torque_points(&pct, &d.with_design[k]), color: &COLORS[1] },
+                Series {
+                    label: "without the exoskeleton".into(),
+                    points: torque_points(&pct, &d.bare[k]),
+                    color: &grey,
+                },
+                Series {
+                    label: "exoskeleton without actuators".into(),
+                    points: torque_points(&pct, &d.without_actuators[k]),
+                    color: &COLORS[0],
+                },
+                Series {
+                    label: "with the chosen actuators".into(),
+                    points: torque_points(&pct, &d.with_design[k]),
+                    color: &COLORS[1],
+                },
             ];
             or_error(plot::lines(
                 &format!("{}: actuator torque demand over the gait cycle", j.name),

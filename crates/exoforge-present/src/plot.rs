@@ -68,13 +68,28 @@ pub fn lines(
         let root = SVGBackend::with_string(&mut svg, (720, 340)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-        let (mut x0, mut x1) = range(series.iter().flat_map(|s| s.points.iter().filter(finite).map(|p| p.0)));
-        let (y0, y1) = range(series.iter().flat_map(|s| s.points.iter().filter(finite).map(|p| p.1)));
+        let (mut x0, mut x1) = range(
+            series
+                .iter()
+                .flat_map(|s| s.points.iter().filter(finite).map(|p| p.0)),
+        );
+        let (y0, y1) = range(
+            series
+                .iter()
+                .flat_map(|s| s.points.iter().filter(finite).map(|p| p.1)),
+        );
         if log_x {
             // No padding on a log axis: the data's own decades.
-            let xs = series.iter().flat_map(|s| s.points.iter().filter(finite).map(|p| p.0)).filter(|x| *x > 0.0);
+            let xs = series
+                .iter()
+                .flat_map(|s| s.points.iter().filter(finite).map(|p| p.0))
+                .filter(|x| *x > 0.0);
             let (lo, hi) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
-            (x0, x1) = if lo.is_finite() && hi > lo { (lo, hi) } else { (1e-3, 1.0) };
+            (x0, x1) = if lo.is_finite() && hi > lo {
+                (lo, hi)
+            } else {
+                (1e-3, 1.0)
+            };
         }
         let mut builder = ChartBuilder::on(&root);
         builder
@@ -95,7 +110,10 @@ pub fn lines(
                     let color = *s.color;
                     chart
                         .draw_series(LineSeries::new(
-                            s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()),
+                            s.points
+                                .iter()
+                                .copied()
+                                .filter(|p| p.0.is_finite() && p.1.is_finite()),
                             color.stroke_width(2),
                         ))
                         .map_err(err)?
@@ -188,7 +206,11 @@ pub fn operating_points(
             }
         }
         chart
-            .draw_series(points.iter().map(|&(w, t)| Circle::new((w, t), 3, BLACK.filled())))
+            .draw_series(
+                points
+                    .iter()
+                    .map(|&(w, t)| Circle::new((w, t), 3, BLACK.filled())),
+            )
             .map_err(err)?
             .label("operating points over the cycle")
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
@@ -220,7 +242,9 @@ pub fn mass_margin(title: &str, groups: &[CandidateGroup]) -> Result<String, Plo
     {
         let root = SVGBackend::with_string(&mut buf, (720, 400)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let all = groups.iter().flat_map(|g| g.passing.iter().chain(&g.rejected));
+        let all = groups
+            .iter()
+            .flat_map(|g| g.passing.iter().chain(&g.rejected));
         let (x0, x1) = range(all.map(|p| p.0));
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 16))
@@ -238,10 +262,18 @@ pub fn mass_margin(title: &str, groups: &[CandidateGroup]) -> Result<String, Plo
         for g in groups {
             let c = g.color;
             chart
-                .draw_series(g.rejected.iter().map(|&p| Circle::new(p, 2, c.mix(0.25).filled())))
+                .draw_series(
+                    g.rejected
+                        .iter()
+                        .map(|&p| Circle::new(p, 2, c.mix(0.25).filled())),
+                )
                 .map_err(err)?;
             chart
-                .draw_series(g.passing.iter().map(|&p| TriangleMarker::new(p, 5, c.filled())))
+                .draw_series(
+                    g.passing
+                        .iter()
+                        .map(|&p| TriangleMarker::new(p, 5, c.filled())),
+                )
                 .map_err(err)?
                 .label(format!("{}: ▲ passes every check, ● rejected", g.name))
                 .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, c.filled()));
@@ -318,14 +350,26 @@ mod tests {
     #[test]
     fn a_line_chart_escapes_its_labels_and_draws_every_series() {
         let s = [
-            Series { label: "<b>one</b>".into(), points: vec![(0.0, 1.0), (1.0, 2.0)], color: &COLORS[0] },
-            Series { label: "two".into(), points: vec![(0.0, -1.0), (1.0, f64::NAN)], color: &COLORS[1] },
+            Series {
+                label: "<b>one</b>".into(),
+                points: vec![(0.0, 1.0), (1.0, 2.0)],
+                color: &COLORS[0],
+            },
+            Series {
+                label: "two".into(),
+                points: vec![(0.0, -1.0), (1.0, f64::NAN)],
+                color: &COLORS[1],
+            },
         ];
         let svg = lines("t <x>", "x (s)", "y (N·m)", &s, false).unwrap();
         assert!(svg.starts_with("<svg"));
         assert!(!svg.contains("<b>"), "labels are escaped");
         assert!(svg.contains("&lt;b&gt;one"));
-        assert_eq!(svg.matches("<polyline").count(), 2 + 2, "two lines + two legend marks");
+        assert_eq!(
+            svg.matches("<polyline").count(),
+            2 + 2,
+            "two lines + two legend marks"
+        );
     }
 
     #[test]
@@ -334,7 +378,11 @@ mod tests {
         let q: [f64; 21] = std::array::from_fn(|k| k as f64);
         let svg = histogram("<t>", &q, &[("P50", 10.0)]);
         assert!(svg.contains("&lt;t&gt;"));
-        let heights: Vec<&str> = svg.split("height=\"").skip(1).map(|s| s.split('"').next().unwrap()).collect();
+        let heights: Vec<&str> = svg
+            .split("height=\"")
+            .skip(1)
+            .map(|s| s.split('"').next().unwrap())
+            .collect();
         assert_eq!(heights.len(), 20);
         assert!(heights.iter().all(|h| *h == heights[0]), "{heights:?}");
     }

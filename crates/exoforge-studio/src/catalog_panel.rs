@@ -15,7 +15,10 @@ pub const ADD_FIELDS: [(&str, &str); 8] = [
     ("part", "part (key)"),
     ("kind", "kind"),
     ("manufacturer", "manufacturer"),
-    ("continuous_stall_torque_mNm", "continuous stall torque (mN·m)"),
+    (
+        "continuous_stall_torque_mNm",
+        "continuous stall torque (mN·m)",
+    ),
     ("peak_torque_Nm", "peak torque (N·m)"),
     ("rotor_inertia_gcm2", "rotor inertia (g·cm²)"),
     ("mass_g", "mass (g)"),
@@ -47,26 +50,48 @@ fn matches(e: &Entry, q: &str) -> bool {
     }
     let q = q.to_lowercase();
     let r = &e.record;
-    [r.part().to_string(), r.text("manufacturer").unwrap_or("").into(), r.text("kind").unwrap_or("").into(), r.category.name().into()]
-        .iter()
-        .any(|s| s.to_lowercase().contains(&q))
+    [
+        r.part().to_string(),
+        r.text("manufacturer").unwrap_or("").into(),
+        r.text("kind").unwrap_or("").into(),
+        r.category.name().into(),
+    ]
+    .iter()
+    .any(|s| s.to_lowercase().contains(&q))
 }
 
 /// The whole panel.
 pub fn panel(entries: &[Entry], o: &Outcome) -> String {
-    let typed = |name: &str| o.typed.iter().find(|(k, _)| k == name).map_or("", |(_, v)| v.as_str());
+    let typed = |name: &str| {
+        o.typed
+            .iter()
+            .find(|(k, _)| k == name)
+            .map_or("", |(_, v)| v.as_str())
+    };
     let mut s = String::from("<h2>Catalog</h2>");
     if let Some(m) = &o.message {
-        let _ = write!(s, "<p class=\"message\" id=\"catalog-message\" role=\"status\">{}</p>", esc(m));
+        let _ = write!(
+            s,
+            "<p class=\"message\" id=\"catalog-message\" role=\"status\">{}</p>",
+            esc(m)
+        );
     }
     if let Some(e) = &o.error {
-        let _ = write!(s, "<pre class=\"field-error\" id=\"catalog-error\" role=\"alert\">{}</pre>", esc(e));
+        let _ = write!(
+            s,
+            "<pre class=\"field-error\" id=\"catalog-error\" role=\"alert\">{}</pre>",
+            esc(e)
+        );
     }
     s += "<div class=\"cols\"><form id=\"catalog-add\" class=\"card\"><h3>Add a part</h3><label class=\"field\"><span>table</span><select name=\"category\"><option value=\"motor\">motor</option><option value=\"gearbox\">gearbox</option></select></label>";
     for (name, label) in ADD_FIELDS {
         let problem = o.problems.iter().find(|p| p.column == name);
         let err = problem.map_or(String::new(), |p| {
-            format!("<div class=\"field-error\" id=\"cat-err-{name}\" role=\"alert\">{}: {}</div>", esc(&p.value), esc(&p.message))
+            format!(
+                "<div class=\"field-error\" id=\"cat-err-{name}\" role=\"alert\">{}: {}</div>",
+                esc(&p.value),
+                esc(&p.message)
+            )
         });
         let _ = write!(
             s,
@@ -75,14 +100,24 @@ pub fn panel(entries: &[Entry], o: &Outcome) -> String {
             if problem.is_some() { " aria-invalid=\"true\"" } else { "" }
         );
     }
-    let others: Vec<&CellProblem> = o.problems.iter().filter(|p| !ADD_FIELDS.iter().any(|(n, _)| *n == p.column)).collect();
+    let others: Vec<&CellProblem> = o
+        .problems
+        .iter()
+        .filter(|p| !ADD_FIELDS.iter().any(|(n, _)| *n == p.column))
+        .collect();
     let _ = write!(
         s,
         "<label class=\"field\"><span>more fields, one <code>column = value</code> a line (units as in CSV)</span><textarea name=\"more\" id=\"cat-more\" rows=\"3\">{}</textarea></label>",
         esc(typed("more"))
     );
     for p in others {
-        let _ = write!(s, "<div class=\"field-error\" role=\"alert\">{} = {}: {}</div>", esc(&p.column), esc(&p.value), esc(&p.message));
+        let _ = write!(
+            s,
+            "<div class=\"field-error\" role=\"alert\">{} = {}: {}</div>",
+            esc(&p.column),
+            esc(&p.value),
+            esc(&p.message)
+        );
     }
     s += "<button>add</button></form>";
     s += "<form id=\"catalog-edit\" class=\"card\"><h3>Edit a part</h3><label class=\"field\"><span>part (key)</span><input name=\"key\" id=\"edit-key\"></label><label class=\"field\"><span>changes, one <code>column = value</code> a line (empty value clears)</span><textarea name=\"sets\" id=\"edit-sets\" rows=\"3\"></textarea></label><button>apply</button></form>";
@@ -122,7 +157,12 @@ pub fn part_fields(e: &Entry) -> String {
         if v.is_null() {
             continue;
         }
-        let _ = write!(s, "<tr><td>{}</td><td>{}</td></tr>", esc(f.column), esc(&v.to_csv()));
+        let _ = write!(
+            s,
+            "<tr><td>{}</td><td>{}</td></tr>",
+            esc(f.column),
+            esc(&v.to_csv())
+        );
     }
     s + "</tbody></table>"
 }

@@ -31,11 +31,19 @@ fn study_error(e: impl std::fmt::Display) -> FieldError {
 }
 
 /// Evaluates `form` against `catalog`; uploads are kept in `dir`.
-pub fn evaluate(form: &StudyForm, catalog: &CatalogChoice, dir: &Path) -> Result<Evaluated, FieldError> {
+pub fn evaluate(
+    form: &StudyForm,
+    catalog: &CatalogChoice,
+    dir: &Path,
+) -> Result<Evaluated, FieldError> {
     let start = Instant::now();
     let cfg = form.design_file(dir)?;
     let study = study_from_file(&cfg, None).map_err(study_error)?;
-    let torques = study.prepare().map_err(study_error)?.torques().map_err(study_error)?;
+    let torques = study
+        .prepare()
+        .map_err(study_error)?
+        .torques()
+        .map_err(study_error)?;
     let bare_study = exoforge_study::Study {
         exoskeleton: ExoSpec::None,
         ..study

@@ -14,7 +14,9 @@ use exoforge_study::core::population::stats::GroupStats;
 use exoforge_study::core::population::{Scratch, Subject, METRIC_NAMES};
 use exoforge_study::design::{study_from_file, DesignRun};
 use exoforge_study::hydraulic::LegInputs;
-use exoforge_study::population::{fitted_model, run_population, PopulationSetup, SexChoice, SubjectSource};
+use exoforge_study::population::{
+    fitted_model, run_population, PopulationSetup, SexChoice, SubjectSource,
+};
 use serde_json::{json, Value};
 use std::fmt::Write;
 
@@ -54,47 +56,85 @@ pub async fn population_start(State(s): State<Shared>, m: Multipart) -> Response
         Ok(p) => p,
         Err(r) => return r,
     };
-    let field = |k: &str| posted.fields.get(k).map(|v| v.trim().to_string()).unwrap_or_default();
-    let parse = |k: &str, label: &str| -> Result<f64, Response> {
-        field(k).parse::<f64>().map_err(|_| bad_request(format!("{label}: '{}' is not a number", field(k))))
+    let field = |k: &str| {
+        posted
+            .fields
+            .get(k)
+            .map(|v| v.trim().to_string())
+            .unwrap_or_default()
     };
-    let (n, seed, h, mass) = match (parse("n", "subjects N"), parse("seed", "seed"), parse("stature_m", "stature (m)"), parse("mass_kg", "mass (kg)")) {
+    let parse = |k: &str, label: &str| -> Result<f64, Response> {
+        field(k)
+            .parse::<f64>()
+            .map_err(|_| bad_request(format!("{label}: '{}' is not a number", field(k))))
+    };
+    let (n, seed, h, mass) = match (
+        parse("n", "subjects N"),
+        parse("seed", "seed"),
+        parse("stature_m", "stature (m)"),
+        parse("mass_kg", "mass (kg)"),
+    ) {
         (Ok(a), Ok(b), Ok(c), Ok(d)) => (a, b, c, d),
         (Err(e), ..) | (_, Err(e), ..) | (_, _, Err(e), _) | (.., Err(e)) => return e,
     };
-    if !(n >= 1.0 && n <= 1e6 && n.fract() == 0.0) || !(seed >= 0.0 && seed.fract() == 0.0) {
+    if !((1.0..=1e6).contains(&n) && n.fract() == 0.0) || !(seed >= 0.0 && seed.fract() == 0.0) {
         return bad_request(format!("subjects N = {n}, seed = {seed}; allowed: N a whole number from 1 to 1000000 (the page's limit; the CLI takes more), seed a whole number ≥ 0"));
     }
-    let sex = if field("sex") == "female" { Sex::Female } else { Sex::Male };
-    let Some(cur) = s.current() else { return bad_request("no study evaluated yet".into()) };
+    let sex = if field("sex") == "female" {
+        Sex::Female
+    } else {
+        Sex::Male
+    };
+    let Some(cur) = s.current() else {
+        return bad_request("no study evaluated yet".into());
+    };
     let job = s.population.clone();
     {
-        let Ok(mut j) = job.lock() else { return bad_request("population state unavailable".into()) };
+        let Ok(mut j) = job.lock() else {
+            return bad_request("population state unavailable".into());
+        };
         if j.running {
             return bad_request("a population run is already going".into());
         }
-        *j = PopulationJob { running: true, total: n as u64, ..Default::default() };
+        *j = PopulationJob {
+            running: true,
+            total: n as u64,
+            ..Default::default()
+        };
     }
     let dir = s.config.upload_dir.clone();
     std::thread::spawn(move || {
         let result = (|| -> Result<PopulationOutcome, String> {
             let cfg = cur.form.design_file(&dir).map_err(|e| e.message)?;
             let study = study_from_file(&cfg, None).map_err(|e| e.to_string())?;
-            let setup = PopulationSetup::new(&study, BspModel::DeLeva1996).map_err(|e| e.to_string())?;
+            let setup =
+                PopulationSetup::new(&study, BspModel::DeLeva1996).map_err(|e| e.to_string())?;
             let reference = setup
                 .evaluate(&Subject::new(0, sex, h, mass), &mut Scratch::default())
                 .map_err(|e| format!("actuators sized for: {e}"))?;
             let capability = Capability::from_demands(&reference.joints, 1.0);
             capability.validate()?;
-            let (model, mut notes) = fitted_model(SexChoice::Both, false, 0.5, Sampling::LogNormal).map_err(|e| e.to_string())?;
-            let source = SubjectSource::Sampled { model, count: n as u64, seed: seed as u64 };
+            let (model, mut notes) = fitted_model(SexChoice::Both, false, 0.5, Sampling::LogNormal)
+                .map_err(|e| e.to_string())?;
+            let source = SubjectSource::Sampled {
+                model,
+                count: n as u64,
+                seed: seed as u64,
+            };
             notes.extend(setup.notes.iter().cloned());
-            let run = run_population(&setup, &source, Some(capability), None, &mut |_| Ok(()), &mut |done, total| {
-                if let Ok(mut j) = job.lock() {
-                    j.done = done;
-                    j.total = total;
-                }
-            })
+            let run = run_population(
+                &setup,
+                &source,
+                Some(capability),
+                None,
+                &mut |_| Ok(()),
+                &mut |done, total| {
+                    if let Ok(mut j) = job.lock() {
+                        j.done = done;
+                        j.total = total;
+                    }
+                },
+            )
             .map_err(|e| e.to_string())?;
             Ok(PopulationOutcome {
                 coverage: run.coverage.map(|c| c.report(0.95)),
@@ -113,7 +153,9 @@ pub async fn population_start(State(s): State<Shared>, m: Multipart) -> Response
 
 /// The run's progress, or its result: coverage with its interval and the histograms.
 pub async fn population_status(State(s): State<Shared>) -> Response {
-    let Ok(j) = s.population.lock() else { return bad_request("population state unavailable".into()) };
+    let Ok(j) = s.population.lock() else {
+        return bad_request("population state unavailable".into());
+    };
     if j.running {
         let pct = 100.0 * j.done as f64 / j.total.max(1) as f64;
         return Html(format!(
@@ -122,12 +164,24 @@ pub async fn population_status(State(s): State<Shared>) -> Response {
         ))
         .into_response();
     }
-    let Some(result) = &j.result else { return Html(String::new()).into_response() };
+    let Some(result) = &j.result else {
+        return Html(String::new()).into_response();
+    };
     let o = match result {
         Ok(o) => o,
-        Err(e) => return Html(format!("<div class=\"field-error\" role=\"alert\">{}</div>", esc(e))).into_response(),
+        Err(e) => {
+            return Html(format!(
+                "<div class=\"field-error\" role=\"alert\">{}</div>",
+                esc(e)
+            ))
+            .into_response()
+        }
     };
-    let mut h = format!("<div id=\"population-result\"><p>{} subjects in {:.2} s.</p>", o.all.count(), o.elapsed_s);
+    let mut h = format!(
+        "<div id=\"population-result\"><p>{} subjects in {:.2} s.</p>",
+        o.all.count(),
+        o.elapsed_s
+    );
     if let Some(c) = &o.coverage {
         let _ = write!(
             h,
@@ -143,11 +197,23 @@ pub async fn population_status(State(s): State<Shared>) -> Response {
     }
     h += "<div class=\"charts\">";
     let ps: Vec<f64> = (0..=20).map(|k| 0.01 + 0.98 * k as f64 / 20.0).collect();
-    for (k, name) in METRIC_NAMES.iter().enumerate().filter(|(_, n)| n.ends_with("peak_torque_Nm") || n.ends_with("peak_power_W")) {
+    for (k, name) in METRIC_NAMES
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.ends_with("peak_torque_Nm") || n.ends_with("peak_power_W"))
+    {
         let acc = &o.all.metrics[k];
         let q = acc.percentiles(&ps);
         let quantiles: [f64; 21] = std::array::from_fn(|i| q[i]);
-        h += &plot::histogram(name, &quantiles, &[("P5", acc.percentile(0.05)), ("P50", acc.percentile(0.5)), ("P95", acc.percentile(0.95))]);
+        h += &plot::histogram(
+            name,
+            &quantiles,
+            &[
+                ("P5", acc.percentile(0.05)),
+                ("P50", acc.percentile(0.5)),
+                ("P95", acc.percentile(0.95)),
+            ],
+        );
     }
     h += "</div><details><summary>notes</summary><ul>";
     for n in &o.notes {
@@ -159,7 +225,9 @@ pub async fn population_status(State(s): State<Shared>) -> Response {
 /// Cylinder sizing of the current study (`DesignModel::hydraulic`, the bundled leg layout):
 /// the per-joint summary and length / velocity / pressure over the cycle.
 pub async fn hydraulics(State(s): State<Shared>) -> Response {
-    let Some(cur) = s.current() else { return bad_request("no study evaluated yet".into()) };
+    let Some(cur) = s.current() else {
+        return bad_request("no study evaluated yet".into());
+    };
     let catalog = s.config.catalog.clone();
     let r = blocking(move || -> Result<String, String> {
         let cat = catalog.open().map_err(|e| e.to_string())?;
@@ -222,7 +290,8 @@ pub async fn control() -> Response {
 }
 
 fn num(v: Option<f64>) -> Value {
-    v.filter(|x| x.is_finite()).map_or(Value::Null, |x| json!(x))
+    v.filter(|x| x.is_finite())
+        .map_or(Value::Null, |x| json!(x))
 }
 
 /// The design's results as JSON: per joint the requirements and the chosen drive with every
@@ -271,7 +340,10 @@ pub fn design_csv(d: &DesignRun) -> String {
     for (k, j) in d.model.joints.iter().enumerate() {
         let r = d.with_design[k].requirements();
         let c = d.outcome.design[k];
-        let f = |v: Option<f64>| v.filter(|x| x.is_finite()).map_or(String::new(), |x| x.to_string());
+        let f = |v: Option<f64>| {
+            v.filter(|x| x.is_finite())
+                .map_or(String::new(), |x| x.to_string())
+        };
         let _ = writeln!(
             out,
             "{},{},{},{},{},{},{},{},{},{},{}",
@@ -281,7 +353,8 @@ pub fn design_csv(d: &DesignRun) -> String {
             r.peak_speed_radps,
             r.peak_power_w,
             q(&c.map_or(String::new(), |c| d.parts.motor_specs[c.motor].key.clone())),
-            q(&c.and_then(|c| c.gearbox).map_or(String::new(), |g| d.parts.gearbox_specs[g].key.clone())),
+            q(&c.and_then(|c| c.gearbox)
+                .map_or(String::new(), |g| d.parts.gearbox_specs[g].key.clone())),
             f(c.map(|c| c.ratio)),
             f(c.and_then(|c| c.mass_kg)),
             f(c.and_then(|c| c.price)),

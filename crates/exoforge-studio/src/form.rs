@@ -26,6 +26,8 @@ pub struct StudyForm {
     pub motion: String,
     /// Where the server keeps an uploaded motion (set by the server, not the page).
     pub motion_path: Option<PathBuf>,
+    /// Duration of a cycle-normalised motion (s).
+    pub cycle_duration_s: String,
     /// `example` or `uploaded`.
     pub exoskeleton: String,
     /// The uploaded exoskeleton TOML's name and text.
@@ -63,19 +65,20 @@ impl StudyForm {
     }
 
     /// Writes an uploaded exoskeleton to `dir` (the study reads exoskeletons from files) and
-    /// returns the design file the fields describe. `exo_joints` are the joints the
-    /// exoskeleton actuates (assistance and safety factor apply to each).
+    /// returns the design file the fields describe; assistance and safety factor apply to
+    /// every joint the exoskeleton actuates.
     pub fn design_file(&self, dir: &std::path::Path) -> Result<DesignFile, FieldError> {
-        let number = |field: &'static str, label: &str, text: &str| -> Result<Option<f64>, FieldError> {
-            let t = text.trim();
-            if t.is_empty() {
-                return Ok(None);
-            }
-            t.parse::<f64>().map(Some).map_err(|_| FieldError {
-                field,
-                message: format!("{label}: '{t}' is not a number"),
-            })
-        };
+        let number =
+            |field: &'static str, label: &str, text: &str| -> Result<Option<f64>, FieldError> {
+                let t = text.trim();
+                if t.is_empty() {
+                    return Ok(None);
+                }
+                t.parse::<f64>().map(Some).map_err(|_| FieldError {
+                    field,
+                    message: format!("{label}: '{t}' is not a number"),
+                })
+            };
         let mut cfg = DesignFile {
             motion: Some(match &self.motion_path {
                 Some(p) => p.display().to_string(),
@@ -83,6 +86,11 @@ impl StudyForm {
             }),
             ..Default::default()
         };
+        cfg.cycle_duration_s = number(
+            "cycle_duration_s",
+            "cycle duration (s)",
+            &self.cycle_duration_s,
+        )?;
         if self.person == "table" {
             cfg.person = Some(PersonFile {
                 sex: Some(self.sex.clone()).filter(|s| !s.is_empty()),
@@ -103,7 +111,11 @@ impl StudyForm {
             }
             _ => ExoSpec::Example,
         };
-        let assistance = number("assistance_fraction", "assistance fraction", &self.assistance_fraction)?;
+        let assistance = number(
+            "assistance_fraction",
+            "assistance fraction",
+            &self.assistance_fraction,
+        )?;
         let safety = number("safety_factor", "safety factor", &self.safety_factor)?;
         if assistance.is_some() || safety.is_some() {
             let loaded = exo.load().map_err(|e| FieldError {
@@ -120,11 +132,21 @@ impl StudyForm {
                 );
             }
         }
-        cfg.drive.supply_voltage_v = number("supply_voltage_v", "supply voltage (V)", &self.supply_voltage_v)?;
-        cfg.drive.driver_current_limit_a =
-            number("driver_current_limit_a", "driver current limit (A)", &self.driver_current_limit_a)?;
-        cfg.drive.required_life_l10_h =
-            number("required_life_l10_h", "required life L10 (h)", &self.required_life_l10_h)?;
+        cfg.drive.supply_voltage_v = number(
+            "supply_voltage_v",
+            "supply voltage (V)",
+            &self.supply_voltage_v,
+        )?;
+        cfg.drive.driver_current_limit_a = number(
+            "driver_current_limit_a",
+            "driver current limit (A)",
+            &self.driver_current_limit_a,
+        )?;
+        cfg.drive.required_life_l10_h = number(
+            "required_life_l10_h",
+            "required life L10 (h)",
+            &self.required_life_l10_h,
+        )?;
         cfg.selection.rank_by = Some(match self.rank_by.as_str() {
             "" | "mass" => RankBy::Mass,
             "price" => RankBy::Price,
@@ -148,6 +170,7 @@ impl StudyForm {
             "mass_kg" => &mut self.mass_kg,
             "bsp" => &mut self.bsp,
             "motion" => &mut self.motion,
+            "cycle_duration_s" => &mut self.cycle_duration_s,
             "exoskeleton" => &mut self.exoskeleton,
             "assistance_fraction" => &mut self.assistance_fraction,
             "safety_factor" => &mut self.safety_factor,
@@ -167,7 +190,13 @@ pub fn upload_file_name(fallback: &str, given: &str) -> String {
     let base = given.rsplit(['/', '\\']).next().unwrap_or("");
     let clean: String = base
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     let clean = clean.trim_start_matches('.').to_string();
     if clean.is_empty() {
@@ -180,7 +209,8 @@ pub fn upload_file_name(fallback: &str, given: &str) -> String {
 /// The form field a study message is about, from the key or flag it names (`[person]
 /// stature_m`, `supply_voltage_V`, …); `None` when it names none (shown above the form).
 pub fn field_of_message(message: &str) -> Option<&'static str> {
-    const KEYS: [(&str, &str); 10] = [
+    const KEYS: [(&str, &str); 11] = [
+        ("cycle_duration", "cycle_duration_s"),
         ("stature_m", "stature_m"),
         ("mass_kg", "mass_kg"),
         ("[person] sex", "sex"),
@@ -192,7 +222,9 @@ pub fn field_of_message(message: &str) -> Option<&'static str> {
         ("required_life", "required_life_l10_h"),
         ("motion", "motion"),
     ];
-    KEYS.iter().find(|(k, _)| message.contains(k)).map(|(_, f)| *f)
+    KEYS.iter()
+        .find(|(k, _)| message.contains(k))
+        .map(|(_, f)| *f)
 }
 
 #[cfg(test)]
@@ -215,12 +247,18 @@ mod tests {
         };
         let e = f.design_file(std::path::Path::new(".")).unwrap_err();
         assert_eq!(e.field, "stature_m");
-        assert!(e.message.contains("'tall' is not a number"), "{}", e.message);
+        assert!(
+            e.message.contains("'tall' is not a number"),
+            "{}",
+            e.message
+        );
     }
 
     #[test]
     fn the_defaults_are_the_design_files_defaults() {
-        let cfg = StudyForm::defaults().design_file(std::path::Path::new(".")).unwrap();
+        let cfg = StudyForm::defaults()
+            .design_file(std::path::Path::new("."))
+            .unwrap();
         assert!(cfg.person.is_none() && cfg.joints.is_empty() && cfg.exoskeleton.is_none());
         assert_eq!(cfg.motion.as_deref(), Some("winter-walking"));
     }

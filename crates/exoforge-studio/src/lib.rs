@@ -90,8 +90,24 @@ impl Studio {
 pub fn router(studio: Shared) -> Router {
     Router::new()
         .route("/", get(index))
-        .route("/static/studio.js", get(|| async { asset("text/javascript; charset=utf-8", include_str!("../assets/studio.js")) }))
-        .route("/static/studio.css", get(|| async { asset("text/css; charset=utf-8", include_str!("../assets/studio.css")) }))
+        .route(
+            "/static/studio.js",
+            get(|| async {
+                asset(
+                    "text/javascript; charset=utf-8",
+                    include_str!("../assets/studio.js"),
+                )
+            }),
+        )
+        .route(
+            "/static/studio.css",
+            get(|| async {
+                asset(
+                    "text/css; charset=utf-8",
+                    include_str!("../assets/studio.css"),
+                )
+            }),
+        )
         .route("/study", post(post_study))
         .route("/design/checks", get(design_checks))
         .route("/design/compare", get(design_compare))
@@ -107,7 +123,10 @@ pub fn router(studio: Shared) -> Router {
         .route("/export/report.html", get(export_report))
         .route("/export/study.json", get(export_json))
         .route("/export/design.csv", get(export_csv))
-        .route("/population", post(extra::population_start).get(extra::population_status))
+        .route(
+            "/population",
+            post(extra::population_start).get(extra::population_status),
+        )
         .route("/hydraulics", get(extra::hydraulics))
         .route("/control", get(extra::control))
         .layer(DefaultBodyLimit::max(UPLOAD_LIMIT_BYTES))
@@ -128,7 +147,9 @@ pub fn run_blocking(
     config: Config,
     ready: impl FnOnce(std::net::SocketAddr),
 ) -> std::io::Result<()> {
-    let rt = tokio::runtime::Builder::new_multi_thread().enable_io().build()?;
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_io()
+        .build()?;
     rt.block_on(async {
         let listener = tokio::net::TcpListener::bind((host, port)).await?;
         ready(listener.local_addr()?);
@@ -137,7 +158,14 @@ pub fn run_blocking(
 }
 
 fn asset(content_type: &'static str, body: &'static str) -> Response {
-    ([(header::CONTENT_TYPE, content_type), (header::CACHE_CONTROL, "no-cache")], body).into_response()
+    (
+        [
+            (header::CONTENT_TYPE, content_type),
+            (header::CACHE_CONTROL, "no-cache"),
+        ],
+        body,
+    )
+        .into_response()
 }
 
 fn too_large() -> Response {
@@ -154,8 +182,14 @@ fn too_large() -> Response {
 /// Same-origin check for every request that may change state, and the size limit up front.
 async fn guard(req: Request, next: Next) -> Response {
     if !matches!(*req.method(), Method::GET | Method::HEAD) {
-        let host = req.headers().get(header::HOST).and_then(|h| h.to_str().ok());
-        let origin = req.headers().get(header::ORIGIN).and_then(|h| h.to_str().ok());
+        let host = req
+            .headers()
+            .get(header::HOST)
+            .and_then(|h| h.to_str().ok());
+        let origin = req
+            .headers()
+            .get(header::ORIGIN)
+            .and_then(|h| h.to_str().ok());
         let same = matches!((host, origin), (Some(h), Some(o)) if o == format!("http://{h}"));
         if !same {
             return (
@@ -183,7 +217,10 @@ async fn guard(req: Request, next: Next) -> Response {
         header::CONTENT_SECURITY_POLICY,
         HeaderValue::from_static("default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data:; object-src 'none'; base-uri 'none'; form-action 'self'; frame-ancestors 'none'"),
     );
-    h.insert(header::X_CONTENT_TYPE_OPTIONS, HeaderValue::from_static("nosniff"));
+    h.insert(
+        header::X_CONTENT_TYPE_OPTIONS,
+        HeaderValue::from_static("nosniff"),
+    );
     res
 }
 
@@ -202,7 +239,14 @@ async fn read_multipart(mut m: Multipart) -> Result<Posted, Response> {
         if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
             too_large()
         } else {
-            (StatusCode::BAD_REQUEST, Html(format!("<div class=\"field-error\" role=\"alert\">bad form data: {}</div>", exoforge_present::escape(&e.body_text())))).into_response()
+            (
+                StatusCode::BAD_REQUEST,
+                Html(format!(
+                    "<div class=\"field-error\" role=\"alert\">bad form data: {}</div>",
+                    exoforge_present::escape(&e.body_text())
+                )),
+            )
+                .into_response()
         }
     };
     while let Some(field) = m.next_field().await.map_err(failed)? {
@@ -217,7 +261,8 @@ async fn read_multipart(mut m: Multipart) -> Result<Posted, Response> {
             }
             Some(_) => {}
             None => {
-                p.fields.insert(name, String::from_utf8_lossy(&bytes).into_owned());
+                p.fields
+                    .insert(name, String::from_utf8_lossy(&bytes).into_owned());
             }
         }
     }
@@ -225,13 +270,26 @@ async fn read_multipart(mut m: Multipart) -> Result<Posted, Response> {
 }
 
 fn bad_request(message: String) -> Response {
-    (StatusCode::UNPROCESSABLE_ENTITY, Html(format!("<div class=\"field-error\" role=\"alert\">{}</div>", exoforge_present::escape(&message)))).into_response()
+    (
+        StatusCode::UNPROCESSABLE_ENTITY,
+        Html(format!(
+            "<div class=\"field-error\" role=\"alert\">{}</div>",
+            exoforge_present::escape(&message)
+        )),
+    )
+        .into_response()
 }
 
-async fn blocking<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Result<T, Response> {
-    tokio::task::spawn_blocking(f)
-        .await
-        .map_err(|e| (StatusCode::INTERNAL_SERVER_ERROR, format!("internal error: {e}")).into_response())
+async fn blocking<T: Send + 'static>(
+    f: impl FnOnce() -> T + Send + 'static,
+) -> Result<T, Response> {
+    tokio::task::spawn_blocking(f).await.map_err(|e| {
+        (
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("internal error: {e}"),
+        )
+            .into_response()
+    })
 }
 
 #[derive(Deserialize)]
@@ -248,8 +306,12 @@ async fn index(State(s): State<Shared>, Query(q): Query<IndexQuery>) -> Response
         let reopened = match q.run {
             Some(id) => {
                 let cat = studio.config.catalog.open().map_err(|e| e.to_string())?;
-                let run = cat.design_run(id).map_err(|e| e.to_string())?.ok_or(format!("no saved study {id}"))?;
-                let form: StudyForm = serde_json::from_value(run.inputs).map_err(|e| format!("saved study {id}: its inputs do not parse: {e}"))?;
+                let run = cat
+                    .design_run(id)
+                    .map_err(|e| e.to_string())?
+                    .ok_or(format!("no saved study {id}"))?;
+                let form: StudyForm = serde_json::from_value(run.inputs)
+                    .map_err(|e| format!("saved study {id}: its inputs do not parse: {e}"))?;
                 message = Some(format!("reopened saved study {id} “{}”", run.name));
                 Some(form)
             }
@@ -297,7 +359,9 @@ async fn post_study(State(s): State<Shared>, m: Multipart) -> Response {
     };
     let studio = s.clone();
     let r = blocking(move || {
-        let mut form = studio.current().map_or_else(StudyForm::defaults, |c| c.form.clone());
+        let mut form = studio
+            .current()
+            .map_or_else(StudyForm::defaults, |c| c.form.clone());
         for (k, v) in posted.fields {
             form.set(&k, v);
         }
@@ -332,18 +396,35 @@ async fn post_study(State(s): State<Shared>, m: Multipart) -> Response {
     match r {
         Ok(Ok((html, panel, ms))) => {
             let body = serde_json::json!({"results": html, "study": panel, "recompute_ms": ms});
-            ([(header::CONTENT_TYPE, "application/json"), (header::HeaderName::from_static("server-timing"), "recompute")], body.to_string()).into_response()
+            (
+                [
+                    (header::CONTENT_TYPE, "application/json"),
+                    (
+                        header::HeaderName::from_static("server-timing"),
+                        "recompute",
+                    ),
+                ],
+                body.to_string(),
+            )
+                .into_response()
         }
         Ok(Err((field, message))) => {
             let body = serde_json::json!({"error": {"field": field, "message": message, "html": format!("<div class=\"field-error\" role=\"alert\">{}</div>", exoforge_present::escape(&message))}});
-            (StatusCode::UNPROCESSABLE_ENTITY, [(header::CONTENT_TYPE, "application/json")], body.to_string()).into_response()
+            (
+                StatusCode::UNPROCESSABLE_ENTITY,
+                [(header::CONTENT_TYPE, "application/json")],
+                body.to_string(),
+            )
+                .into_response()
         }
         Err(r) => r,
     }
 }
 
 fn bundled(name: &str) -> bool {
-    exoforge_study::io::motions::bundled_motions().iter().any(|m| m.name == name)
+    exoforge_study::io::motions::bundled_motions()
+        .iter()
+        .any(|m| m.name == name)
 }
 
 #[derive(Deserialize)]
@@ -362,15 +443,22 @@ fn no_study() -> Response {
 
 /// Every check of one candidate (`Parts::evaluation` against the final demand).
 async fn design_checks(State(s): State<Shared>, Query(q): Query<ChecksQuery>) -> Response {
-    let Some(cur) = s.current() else { return no_study() };
+    let Some(cur) = s.current() else {
+        return no_study();
+    };
     let d = &cur.design;
     let it = &d.outcome.iterations[d.outcome.verified_in];
-    let Some(sel) = it.selections.get(q.joint) else { return bad_request(format!("no design joint {}", q.joint)) };
+    let Some(sel) = it.selections.get(q.joint) else {
+        return bad_request(format!("no design joint {}", q.joint));
+    };
     let c = match (&q.pair, q.index) {
         (Some(pair), _) => {
-            let (m, g) = pair.split_once('+').map_or((pair.trim(), None), |(a, b)| (a.trim(), Some(b.trim())));
+            let (m, g) = pair
+                .split_once('+')
+                .map_or((pair.trim(), None), |(a, b)| (a.trim(), Some(b.trim())));
             sel.candidates.iter().find(|c| {
-                d.parts.motor_specs[c.motor].key == m && c.gearbox.map(|g| d.parts.gearbox_specs[g].key.as_str()) == g
+                d.parts.motor_specs[c.motor].key == m
+                    && c.gearbox.map(|g| d.parts.gearbox_specs[g].key.as_str()) == g
             })
         }
         (None, Some(i)) => sel.candidates.get(i),
@@ -388,24 +476,45 @@ async fn design_checks(State(s): State<Shared>, Query(q): Query<ChecksQuery>) ->
 
 /// Two or three candidates' checks side by side.
 async fn design_compare(State(s): State<Shared>, Query(q): Query<ChecksQuery>) -> Response {
-    let Some(cur) = s.current() else { return no_study() };
+    let Some(cur) = s.current() else {
+        return no_study();
+    };
     let d = &cur.design;
     let it = &d.outcome.iterations[d.outcome.verified_in];
-    let Some(sel) = it.selections.get(q.joint) else { return bad_request(format!("no design joint {}", q.joint)) };
-    let idx: Vec<usize> = q.indices.as_deref().unwrap_or("").split(',').filter_map(|x| x.trim().parse().ok()).collect();
+    let Some(sel) = it.selections.get(q.joint) else {
+        return bad_request(format!("no design joint {}", q.joint));
+    };
+    let idx: Vec<usize> = q
+        .indices
+        .as_deref()
+        .unwrap_or("")
+        .split(',')
+        .filter_map(|x| x.trim().parse().ok())
+        .collect();
     if !(2..=3).contains(&idx.len()) || idx.iter().any(|i| *i >= sel.candidates.len()) {
         return bad_request("tick two or three candidates to put side by side".into());
     }
     let cands: Vec<_> = idx.iter().map(|&i| sel.candidates[i]).collect();
     let names: Vec<String> = cands.iter().map(|c| d.candidate_name(c)).collect();
-    let evals: Vec<_> = cands.iter().map(|c| d.parts.evaluation(&d.with_design[q.joint], c, &d.settings)).collect();
+    let evals: Vec<_> = cands
+        .iter()
+        .map(|c| d.parts.evaluation(&d.with_design[q.joint], c, &d.settings))
+        .collect();
     Html(view::compare_table(&names, &evals)).into_response()
 }
 
 fn catalog_html(s: &Studio, o: &catalog_panel::Outcome) -> String {
-    match s.config.catalog.open().and_then(|c| Ok(c.entries(&CatalogQuery::all())?)) {
+    match s
+        .config
+        .catalog
+        .open()
+        .and_then(|c| Ok(c.entries(&CatalogQuery::all())?))
+    {
         Ok(entries) => catalog_panel::panel(&entries, o),
-        Err(e) => format!("<p class=\"field-error\">{}</p>", exoforge_present::escape(&e.to_string())),
+        Err(e) => format!(
+            "<p class=\"field-error\">{}</p>",
+            exoforge_present::escape(&e.to_string())
+        ),
     }
 }
 
@@ -417,7 +526,16 @@ struct CatalogGet {
 
 async fn catalog_get(State(s): State<Shared>, Query(q): Query<CatalogGet>) -> Response {
     let query = q.q.unwrap_or_default();
-    let r = blocking(move || catalog_html(&s, &catalog_panel::Outcome { query: &query, ..Default::default() })).await;
+    let r = blocking(move || {
+        catalog_html(
+            &s,
+            &catalog_panel::Outcome {
+                query: &query,
+                ..Default::default()
+            },
+        )
+    })
+    .await;
     r.map(|h| Html(h).into_response()).unwrap_or_else(|e| e)
 }
 
@@ -431,13 +549,39 @@ async fn catalog_part(State(s): State<Shared>, Query(q): Query<CatalogGet>) -> R
 
 /// Applies a catalog change and re-renders the panel: 200 with the change, 422 with the
 /// problems next to their fields and the catalog unchanged.
-fn catalog_change(s: &Studio, typed: Vec<(String, String)>, change: impl FnOnce(&mut exoforge_study::catalog_db::Catalog) -> Result<String, exoforge_study::catalog_db::CatalogError>) -> Response {
-    let result = s.config.catalog.open_for_writing().map_err(|e| (Vec::new(), e.to_string())).and_then(|mut c| change(&mut c).map_err(|e| catalog_panel::problems_of(&e)));
+fn catalog_change(
+    s: &Studio,
+    typed: Vec<(String, String)>,
+    change: impl FnOnce(
+        &mut exoforge_study::catalog_db::Catalog,
+    ) -> Result<String, exoforge_study::catalog_db::CatalogError>,
+) -> Response {
+    let result = s
+        .config
+        .catalog
+        .open_for_writing()
+        .map_err(|e| (Vec::new(), e.to_string()))
+        .and_then(|mut c| change(&mut c).map_err(|e| catalog_panel::problems_of(&e)));
     match result {
-        Ok(message) => Html(catalog_html(s, &catalog_panel::Outcome { message: Some(message), ..Default::default() })).into_response(),
+        Ok(message) => Html(catalog_html(
+            s,
+            &catalog_panel::Outcome {
+                message: Some(message),
+                ..Default::default()
+            },
+        ))
+        .into_response(),
         Err((problems, error)) => (
             StatusCode::UNPROCESSABLE_ENTITY,
-            Html(catalog_html(s, &catalog_panel::Outcome { typed, problems, error: Some(error), ..Default::default() })),
+            Html(catalog_html(
+                s,
+                &catalog_panel::Outcome {
+                    typed,
+                    problems,
+                    error: Some(error),
+                    ..Default::default()
+                },
+            )),
         )
             .into_response(),
     }
@@ -449,11 +593,25 @@ async fn catalog_add(State(s): State<Shared>, m: Multipart) -> Response {
         Err(r) => return r,
     };
     let r = blocking(move || {
-        let typed: Vec<(String, String)> = posted.fields.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
-        let category = posted.fields.get("category").cloned().unwrap_or_else(|| "motor".into());
+        let typed: Vec<(String, String)> = posted
+            .fields
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        let category = posted
+            .fields
+            .get("category")
+            .cloned()
+            .unwrap_or_else(|| "motor".into());
         let mut fields: Vec<(String, String)> = catalog_panel::ADD_FIELDS
             .iter()
-            .filter_map(|(n, _)| posted.fields.get(*n).filter(|v| !v.trim().is_empty()).map(|v| (n.to_string(), v.trim().to_string())))
+            .filter_map(|(n, _)| {
+                posted
+                    .fields
+                    .get(*n)
+                    .filter(|v| !v.trim().is_empty())
+                    .map(|v| (n.to_string(), v.trim().to_string()))
+            })
             .collect();
         match catalog_panel::parse_sets(posted.fields.get("more").map_or("", String::as_str)) {
             Ok(more) => fields.extend(more),
@@ -476,10 +634,11 @@ async fn catalog_edit(State(s): State<Shared>, m: Multipart) -> Response {
     };
     let r = blocking(move || {
         let key = posted.fields.get("key").cloned().unwrap_or_default();
-        let sets = match catalog_panel::parse_sets(posted.fields.get("sets").map_or("", String::as_str)) {
-            Ok(s) => s,
-            Err(e) => return bad_request(format!("changes: {e}")),
-        };
+        let sets =
+            match catalog_panel::parse_sets(posted.fields.get("sets").map_or("", String::as_str)) {
+                Ok(s) => s,
+                Err(e) => return bad_request(format!("changes: {e}")),
+            };
         catalog_change(&s, Vec::new(), |c| {
             let part = c.edit(&key, &sets)?;
             Ok(format!("edited {}", part.key()))
@@ -520,7 +679,10 @@ async fn catalog_import(State(s): State<Shared>, m: Multipart) -> Response {
         };
         catalog_change(&s, Vec::new(), |c| {
             let sum = c.import_csv_bytes(name, bytes, &opts)?;
-            Ok(format!("imported {} rows from {name} ({} replaced, {} blank rows skipped)", sum.rows, sum.replaced, sum.blank_rows))
+            Ok(format!(
+                "imported {} rows from {name} ({} replaced, {} blank rows skipped)",
+                sum.rows, sum.replaced, sum.blank_rows
+            ))
         })
     })
     .await;
@@ -530,12 +692,17 @@ async fn catalog_import(State(s): State<Shared>, m: Multipart) -> Response {
 fn saved_html(s: &Studio, message: Option<&str>) -> String {
     match s.config.catalog.open().and_then(|c| Ok(c.design_runs()?)) {
         Ok(runs) => view::saved_panel(&runs, message),
-        Err(e) => format!("<p class=\"field-error\">{}</p>", exoforge_present::escape(&e.to_string())),
+        Err(e) => format!(
+            "<p class=\"field-error\">{}</p>",
+            exoforge_present::escape(&e.to_string())
+        ),
     }
 }
 
 async fn runs_get(State(s): State<Shared>) -> Response {
-    blocking(move || Html(saved_html(&s, None)).into_response()).await.unwrap_or_else(|e| e)
+    blocking(move || Html(saved_html(&s, None)).into_response())
+        .await
+        .unwrap_or_else(|e| e)
 }
 
 /// Saves the current study as a design run (`Catalog::save_design_run`): its inputs (the
@@ -546,14 +713,25 @@ async fn runs_save(State(s): State<Shared>, m: Multipart) -> Response {
         Err(r) => return r,
     };
     let r = blocking(move || {
-        let Some(cur) = s.current() else { return no_study() };
+        let Some(cur) = s.current() else {
+            return no_study();
+        };
         let name = posted.fields.get("name").cloned().unwrap_or_default();
         let note = posted.fields.get("note").cloned().unwrap_or_default();
         let inputs = serde_json::to_value(&cur.form).unwrap_or_default();
         let results = extra::design_json(&cur.design);
-        match s.config.catalog.open_for_writing().and_then(|mut c| Ok(c.save_design_run(&name, &inputs, &results, &note)?)) {
+        match s
+            .config
+            .catalog
+            .open_for_writing()
+            .and_then(|mut c| Ok(c.save_design_run(&name, &inputs, &results, &note)?))
+        {
             Ok(id) => Html(saved_html(&s, Some(&format!("saved as study {id}")))).into_response(),
-            Err(e) => (StatusCode::UNPROCESSABLE_ENTITY, Html(saved_html(&s, Some(&e.to_string())))).into_response(),
+            Err(e) => (
+                StatusCode::UNPROCESSABLE_ENTITY,
+                Html(saved_html(&s, Some(&e.to_string()))),
+            )
+                .into_response(),
         }
     })
     .await;
@@ -562,7 +740,13 @@ async fn runs_save(State(s): State<Shared>, m: Multipart) -> Response {
 
 fn attachment(content_type: &'static str, file: &str, body: String) -> Response {
     (
-        [(header::CONTENT_TYPE, content_type.to_string()), (header::CONTENT_DISPOSITION, format!("attachment; filename=\"{file}\""))],
+        [
+            (header::CONTENT_TYPE, content_type.to_string()),
+            (
+                header::CONTENT_DISPOSITION,
+                format!("attachment; filename=\"{file}\""),
+            ),
+        ],
         Body::from(body),
     )
         .into_response()
@@ -570,7 +754,11 @@ fn attachment(content_type: &'static str, file: &str, body: String) -> Response 
 
 async fn run_export(State(s): State<Shared>, UrlPath(id): UrlPath<i64>) -> Response {
     match s.config.catalog.open().and_then(|c| Ok(c.design_run(id)?)) {
-        Ok(Some(run)) => attachment("application/json", &format!("exoforge-study-{id}.json"), serde_json::to_string_pretty(&run).unwrap_or_default()),
+        Ok(Some(run)) => attachment(
+            "application/json",
+            &format!("exoforge-study-{id}.json"),
+            serde_json::to_string_pretty(&run).unwrap_or_default(),
+        ),
         Ok(None) => bad_request(format!("no saved study {id}")),
         Err(e) => bad_request(e.to_string()),
     }
@@ -579,22 +767,40 @@ async fn run_export(State(s): State<Shared>, UrlPath(id): UrlPath<i64>) -> Respo
 /// The HTML report of the current design (`exoforge_present::design_report::render`, the same
 /// as `exoforge design --report`).
 async fn export_report(State(s): State<Shared>) -> Response {
-    let Some(cur) = s.current() else { return no_study() };
-    attachment("text/html; charset=utf-8", "exoforge-design-report.html", exoforge_present::design_report::render(&cur.design))
+    let Some(cur) = s.current() else {
+        return no_study();
+    };
+    attachment(
+        "text/html; charset=utf-8",
+        "exoforge-design-report.html",
+        exoforge_present::design_report::render(&cur.design),
+    )
 }
 
 async fn export_json(State(s): State<Shared>) -> Response {
-    let Some(cur) = s.current() else { return no_study() };
+    let Some(cur) = s.current() else {
+        return no_study();
+    };
     let body = serde_json::json!({
         "inputs": cur.form,
         "torques": cur.torques,
         "torques_without_exoskeleton": cur.torques_bare,
         "design": extra::design_json(&cur.design),
     });
-    attachment("application/json", "exoforge-study.json", serde_json::to_string_pretty(&body).unwrap_or_default())
+    attachment(
+        "application/json",
+        "exoforge-study.json",
+        serde_json::to_string_pretty(&body).unwrap_or_default(),
+    )
 }
 
 async fn export_csv(State(s): State<Shared>) -> Response {
-    let Some(cur) = s.current() else { return no_study() };
-    attachment("text/csv; charset=utf-8", "exoforge-design.csv", extra::design_csv(&cur.design))
+    let Some(cur) = s.current() else {
+        return no_study();
+    };
+    attachment(
+        "text/csv; charset=utf-8",
+        "exoforge-design.csv",
+        extra::design_csv(&cur.design),
+    )
 }

@@ -8,7 +8,7 @@ use exoforge_present::design_report;
 use exoforge_present::escape as esc;
 use exoforge_present::plot::{self, RGBColor, Series, COLORS};
 use exoforge_study::catalog_db::DesignRun as SavedRun;
-use exoforge_study::core::sizing::{Candidate, CheckId, Evaluation};
+use exoforge_study::core::sizing::{Candidate, CheckId, Evaluation, LoopStatus};
 use exoforge_study::design::DesignRun;
 use exoforge_study::io::motions::bundled_motions;
 use exoforge_study::study::GroundSource;
@@ -29,7 +29,14 @@ fn plot_or_message(r: Result<String, plot::PlotError>) -> String {
 }
 
 /// The whole page: the Study panel beside the tabs.
-pub fn page(form: &StudyForm, current: Option<&Evaluated>, error: Option<(&str, &str)>, catalog: &str, saved: &str, catalog_name: &str) -> String {
+pub fn page(
+    form: &StudyForm,
+    current: Option<&Evaluated>,
+    error: Option<(&str, &str)>,
+    catalog: &str,
+    saved: &str,
+    catalog_name: &str,
+) -> String {
     let results = current.map_or_else(
         || "<p class=\"muted\">No study evaluated yet.</p>".to_string(),
         results,
@@ -68,21 +75,33 @@ fn select(name: &str, options: &[(&str, &str)], chosen: &str) -> String {
     let mut s = format!("<select name=\"{name}\" id=\"f-{name}\">");
     for (value, label) in options {
         let sel = if *value == chosen { " selected" } else { "" };
-        let _ = write!(s, "<option value=\"{}\"{sel}>{}</option>", esc(value), esc(label));
+        let _ = write!(
+            s,
+            "<option value=\"{}\"{sel}>{}</option>",
+            esc(value),
+            esc(label)
+        );
     }
     s + "</select>"
 }
 
 fn field(name: &str, label: &str, control: String, error: Option<(&str, &str)>) -> String {
     let err = match error {
-        Some((f, m)) if f == name => format!("<div class=\"field-error\" id=\"err-{name}\" role=\"alert\">{}</div>", esc(m)),
+        Some((f, m)) if f == name => format!(
+            "<div class=\"field-error\" id=\"err-{name}\" role=\"alert\">{}</div>",
+            esc(m)
+        ),
         _ => String::new(),
     };
     format!("<label class=\"field\" for=\"f-{name}\"><span>{label}</span>{control}{err}</label>")
 }
 
 fn input(name: &str, value: &str, placeholder: &str, error: Option<(&str, &str)>) -> String {
-    let invalid = if error.is_some_and(|(f, _)| f == name) { " aria-invalid=\"true\"" } else { "" };
+    let invalid = if error.is_some_and(|(f, _)| f == name) {
+        " aria-invalid=\"true\""
+    } else {
+        ""
+    };
     format!(
         "<input name=\"{name}\" id=\"f-{name}\" value=\"{}\" placeholder=\"{}\" inputmode=\"decimal\"{invalid}>",
         esc(value),
@@ -96,7 +115,10 @@ pub fn study_panel(f: &StudyForm, error: Option<(&str, &str)>) -> String {
         .into_iter()
         .map(|m| (m.name.clone(), m.name))
         .collect();
-    let mut motion_opts: Vec<(&str, &str)> = motions.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let mut motion_opts: Vec<(&str, &str)> = motions
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
     let uploaded_label = format!("uploaded: {}", f.motion);
     if f.motion_path.is_some() {
         motion_opts.push((f.motion.as_str(), uploaded_label.as_str()));
@@ -107,8 +129,28 @@ pub fn study_panel(f: &StudyForm, error: Option<(&str, &str)>) -> String {
         exo_opts.push(("uploaded", exo_label.as_str()));
     }
     let general = match error {
-        Some((f, m)) if !matches!(f, "sex" | "stature_m" | "mass_kg" | "bsp" | "motion" | "exoskeleton" | "assistance_fraction" | "safety_factor" | "supply_voltage_v" | "driver_current_limit_a" | "required_life_l10_h" | "rank_by") => {
-            format!("<div class=\"field-error\" id=\"err-study\" role=\"alert\">{}</div>", esc(m))
+        Some((f, m))
+            if !matches!(
+                f,
+                "sex"
+                    | "stature_m"
+                    | "mass_kg"
+                    | "bsp"
+                    | "motion"
+                    | "cycle_duration_s"
+                    | "exoskeleton"
+                    | "assistance_fraction"
+                    | "safety_factor"
+                    | "supply_voltage_v"
+                    | "driver_current_limit_a"
+                    | "required_life_l10_h"
+                    | "rank_by"
+            ) =>
+        {
+            format!(
+                "<div class=\"field-error\" id=\"err-study\" role=\"alert\">{}</div>",
+                esc(m)
+            )
         }
         _ => String::new(),
     };
@@ -122,33 +164,139 @@ pub fn study_panel(f: &StudyForm, error: Option<(&str, &str)>) -> String {
 <fieldset><legend>Motion</legend>
 {motion}
 <label class="field"><span>or upload (CSV, .mot/.sto, .c3d, IMU CSV)</span><input type="file" name="motion_file" id="f-motion_file" accept=".csv,.mot,.sto,.c3d"></label>
-{motion_err}
+{cycle}
 </fieldset>
 <fieldset><legend>Exoskeleton</legend>
 {exo}
 <label class="field"><span>or upload a TOML</span><input type="file" name="exoskeleton_file" id="f-exoskeleton_file" accept=".toml"></label>
-{exo_err}
 </fieldset>
 <fieldset><legend>Options</legend>
 {assist}{sf}{volt}{amp}{life}{rank}
 </fieldset>
 <p class="muted small">Every edit re-runs the study. Empty fields take the design file's defaults (docs/design.md).</p>
 </form>"#,
-        person = field("person", "who", select("person", &[("trial", "the motion's own subject"), ("table", "sex, stature, mass (table)")], &f.person), error),
-        sex = field("sex", "sex", select("sex", &[("male", "male"), ("female", "female")], &f.sex), error),
-        stature = field("stature_m", "stature (m)", input("stature_m", &f.stature_m, "needed for a table person", error), error),
-        mass = field("mass_kg", "body mass (kg)", input("mass_kg", &f.mass_kg, "the trial subject's", error), error),
-        bsp = field("bsp", "segment table", select("bsp", &[("de-leva", "de Leva 1996"), ("dempster", "Dempster (Winter 2009)")], &f.bsp), error),
-        motion = field("motion", "bundled motion", select("motion", &motion_opts, &f.motion), error),
-        motion_err = String::new(),
-        exo = field("exoskeleton", "exoskeleton", select("exoskeleton", &exo_opts, &f.exoskeleton), error),
-        exo_err = String::new(),
-        assist = field("assistance_fraction", "assistance (0–1)", input("assistance_fraction", &f.assistance_fraction, "1", error), error),
-        sf = field("safety_factor", "safety factor (–)", input("safety_factor", &f.safety_factor, "1.5", error), error),
-        volt = field("supply_voltage_v", "supply voltage (V)", input("supply_voltage_v", &f.supply_voltage_v, "48", error), error),
-        amp = field("driver_current_limit_a", "driver current (A)", input("driver_current_limit_a", &f.driver_current_limit_a, "default", error), error),
-        life = field("required_life_l10_h", "life L10 (h)", input("required_life_l10_h", &f.required_life_l10_h, "default", error), error),
-        rank = field("rank_by", "rank by", select("rank_by", &[("mass", "mass"), ("price", "price"), ("margin", "margin")], &f.rank_by), error),
+        person = field(
+            "person",
+            "who",
+            select(
+                "person",
+                &[
+                    ("trial", "the motion's own subject"),
+                    ("table", "sex, stature, mass (table)")
+                ],
+                &f.person
+            ),
+            error
+        ),
+        sex = field(
+            "sex",
+            "sex",
+            select("sex", &[("male", "male"), ("female", "female")], &f.sex),
+            error
+        ),
+        stature = field(
+            "stature_m",
+            "stature (m)",
+            input(
+                "stature_m",
+                &f.stature_m,
+                "needed for a table person",
+                error
+            ),
+            error
+        ),
+        mass = field(
+            "mass_kg",
+            "body mass (kg)",
+            input("mass_kg", &f.mass_kg, "the trial subject's", error),
+            error
+        ),
+        bsp = field(
+            "bsp",
+            "segment table",
+            select(
+                "bsp",
+                &[
+                    ("de-leva", "de Leva 1996"),
+                    ("dempster", "Dempster (Winter 2009)")
+                ],
+                &f.bsp
+            ),
+            error
+        ),
+        motion = field(
+            "motion",
+            "bundled motion",
+            select("motion", &motion_opts, &f.motion),
+            error
+        ),
+        cycle = field(
+            "cycle_duration_s",
+            "cycle duration (s)",
+            input(
+                "cycle_duration_s",
+                &f.cycle_duration_s,
+                "for 0–100 % data",
+                error
+            ),
+            error
+        ),
+        exo = field(
+            "exoskeleton",
+            "exoskeleton",
+            select("exoskeleton", &exo_opts, &f.exoskeleton),
+            error
+        ),
+        assist = field(
+            "assistance_fraction",
+            "assistance (0–1)",
+            input("assistance_fraction", &f.assistance_fraction, "1", error),
+            error
+        ),
+        sf = field(
+            "safety_factor",
+            "safety factor (–)",
+            input("safety_factor", &f.safety_factor, "1.5", error),
+            error
+        ),
+        volt = field(
+            "supply_voltage_v",
+            "supply voltage (V)",
+            input("supply_voltage_v", &f.supply_voltage_v, "48", error),
+            error
+        ),
+        amp = field(
+            "driver_current_limit_a",
+            "driver current (A)",
+            input(
+                "driver_current_limit_a",
+                &f.driver_current_limit_a,
+                "default",
+                error
+            ),
+            error
+        ),
+        life = field(
+            "required_life_l10_h",
+            "life L10 (h)",
+            input(
+                "required_life_l10_h",
+                &f.required_life_l10_h,
+                "default",
+                error
+            ),
+            error
+        ),
+        rank = field(
+            "rank_by",
+            "rank by",
+            select(
+                "rank_by",
+                &[("mass", "mass"), ("price", "price"), ("margin", "margin")],
+                &f.rank_by
+            ),
+            error
+        ),
     )
 }
 
@@ -201,23 +349,65 @@ pub fn torques_panel(t: &TorqueResult, bare: &TorqueResult) -> String {
     let x = &t.gait_cycle_pct;
     let grey = RGBColor(120, 120, 120);
     for (k, joint) in JOINTS.iter().enumerate() {
-        let col = |v: &[[f64; 3]]| -> Vec<(f64, f64)> { x.iter().copied().zip(v.iter().map(|r| r[k])).collect() };
+        let col = |v: &[[f64; 3]]| -> Vec<(f64, f64)> {
+            x.iter().copied().zip(v.iter().map(|r| r[k])).collect()
+        };
         let mut series = vec![
-            Series { label: "without exoskeleton".into(), points: col(&bare.torque_nm), color: &grey },
-            Series { label: "with exoskeleton".into(), points: col(&t.torque_nm), color: &COLORS[1] },
+            Series {
+                label: "without exoskeleton".into(),
+                points: col(&bare.torque_nm),
+                color: &grey,
+            },
+            Series {
+                label: "with exoskeleton".into(),
+                points: col(&t.torque_nm),
+                color: &COLORS[1],
+            },
         ];
         if let Some(sp) = &t.split {
-            series.push(Series { label: "limb".into(), points: col(&sp.limb_nm), color: &COLORS[0] });
-            series.push(Series { label: "structure".into(), points: col(&sp.structure_nm), color: &COLORS[2] });
-            series.push(Series { label: "drive (reflected inertia)".into(), points: col(&sp.drive_nm), color: &COLORS[3] });
+            series.push(Series {
+                label: "limb".into(),
+                points: col(&sp.limb_nm),
+                color: &COLORS[0],
+            });
+            series.push(Series {
+                label: "structure".into(),
+                points: col(&sp.structure_nm),
+                color: &COLORS[2],
+            });
+            series.push(Series {
+                label: "drive (reflected inertia)".into(),
+                points: col(&sp.drive_nm),
+                color: &COLORS[3],
+            });
         }
-        s += &plot_or_message(plot::lines(&format!("{joint}: torque over the stride"), "% of the gait cycle", "torque (N·m)", &series, false));
+        s += &plot_or_message(plot::lines(
+            &format!("{joint}: torque over the stride"),
+            "% of the gait cycle",
+            "torque (N·m)",
+            &series,
+            false,
+        ));
         if let (Some(p), Some(pb)) = (&t.power_w, &bare.power_w) {
             let series = [
-                Series { label: "without exoskeleton".into(), points: col(pb), color: &grey },
-                Series { label: "with exoskeleton".into(), points: col(p), color: &COLORS[1] },
+                Series {
+                    label: "without exoskeleton".into(),
+                    points: col(pb),
+                    color: &grey,
+                },
+                Series {
+                    label: "with exoskeleton".into(),
+                    points: col(p),
+                    color: &COLORS[1],
+                },
             ];
-            s += &plot_or_message(plot::lines(&format!("{joint}: power over the stride"), "% of the gait cycle", "power (W)", &series, false));
+            s += &plot_or_message(plot::lines(
+                &format!("{joint}: power over the stride"),
+                "% of the gait cycle",
+                "power (W)",
+                &series,
+                false,
+            ));
         }
     }
     s += "</div><details><summary>notes</summary><ul>";
@@ -246,8 +436,14 @@ fn rejected_by(c: &Candidate) -> String {
 pub fn listed(d: &DesignRun, joint: usize) -> Vec<usize> {
     let sel = &d.outcome.iterations[d.outcome.verified_in].selections[joint];
     let mut out: Vec<usize> = sel.ranked.iter().copied().take(LISTED_PASSING).collect();
-    let mut rejected: Vec<usize> = (0..sel.candidates.len()).filter(|i| !sel.candidates[*i].passed).collect();
-    rejected.sort_by(|a, b| sel.candidates[*b].min_margin.total_cmp(&sel.candidates[*a].min_margin));
+    let mut rejected: Vec<usize> = (0..sel.candidates.len())
+        .filter(|i| !sel.candidates[*i].passed)
+        .collect();
+    rejected.sort_by(|a, b| {
+        sel.candidates[*b]
+            .min_margin
+            .total_cmp(&sel.candidates[*a].min_margin)
+    });
     out.extend(rejected.into_iter().take(LISTED_REJECTED));
     out
 }
@@ -258,13 +454,17 @@ pub fn design_panel(d: &DesignRun) -> String {
     let it = &out.iterations[out.verified_in];
     let finals = d.final_evaluations();
     let mut s = format!(
-        "<h2>Design</h2><p>{} on {} · catalog {} ({} motors, {} gearboxes) · mass feedback {:?} after {} iterations; the design {} every check with its own mass on the model · design run {:.1} ms.</p>",
+        "<h2>Design</h2><p>{} on {} · catalog {} ({} motors, {} gearboxes) · mass feedback {} after {} iterations; the design {} every check with its own mass on the model · design run {:.1} ms.</p>",
         esc(&d.model.exo.name),
         esc(&d.model.prepared.motion.motion().name),
         esc(&d.parts.source),
         d.parts.motors.len(),
         d.parts.gearboxes.len(),
-        out.status,
+        match out.status {
+            LoopStatus::Converged => "converged".to_string(),
+            LoopStatus::Oscillating { period } => format!("OSCILLATING (period {period}; the heaviest choice of the cycle taken)"),
+            LoopStatus::MaxIterations => "did NOT converge (the last choice reported)".to_string(),
+        },
         out.iterations.len(),
         if out.verified { "passes" } else { "does NOT pass" },
         d.elapsed_s * 1e3
@@ -276,7 +476,9 @@ pub fn design_panel(d: &DesignRun) -> String {
         let (motor, gearbox) = match out.design[k] {
             Some(c) => (
                 d.parts.motor_specs[c.motor].key.clone(),
-                c.gearbox.map_or("(integrated)".into(), |g| d.parts.gearbox_specs[g].key.clone()),
+                c.gearbox.map_or("(integrated)".into(), |g| {
+                    d.parts.gearbox_specs[g].key.clone()
+                }),
             ),
             None => ("NONE PASSES".into(), String::new()),
         };
@@ -350,7 +552,11 @@ pub fn design_panel(d: &DesignRun) -> String {
 pub fn checks_table(name: &str, e: &Evaluation) -> String {
     let mut s = format!("<table class=\"data checks\"><caption>{}: every check</caption><thead><tr><th>check</th><th>status</th><th>value</th><th>limit</th><th>margin (–)</th><th>unit</th><th>note</th></tr></thead><tbody>", esc(name));
     for ch in &e.checks {
-        let note = if ch.missing.is_empty() { ch.note.to_string() } else { format!("lacks {}. {}", ch.missing, ch.note) };
+        let note = if ch.missing.is_empty() {
+            ch.note.to_string()
+        } else {
+            format!("lacks {}. {}", ch.missing, ch.note)
+        };
         let _ = write!(
             s,
             "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"note\">{}</td></tr>",
@@ -369,12 +575,15 @@ pub fn checks_table(name: &str, e: &Evaluation) -> String {
 
 /// Two or three candidates side by side: per check value / limit / margin.
 pub fn compare_table(names: &[String], evals: &[Evaluation]) -> String {
-    let mut s = String::from("<table class=\"data compare\"><thead><tr><th>check</th><th>unit</th>");
+    let mut s =
+        String::from("<table class=\"data compare\"><thead><tr><th>check</th><th>unit</th>");
     for n in names {
         let _ = write!(s, "<th>{} value / limit / margin (–)</th>", esc(n));
     }
     s += "</tr></thead><tbody>";
-    let Some(first) = evals.first() else { return s + "</tbody></table>" };
+    let Some(first) = evals.first() else {
+        return s + "</tbody></table>";
+    };
     for (k, ch) in first.checks.iter().enumerate() {
         let _ = write!(s, "<tr><td>{}</td><td>{}</td>", esc(ch.name), esc(ch.unit));
         for e in evals {
@@ -382,7 +591,9 @@ pub fn compare_table(names: &[String], evals: &[Evaluation]) -> String {
             let _ = write!(
                 s,
                 "<td class=\"{}\">{} / {} / {} ({})</td>",
-                design_report::status_name(c.status).replace(' ', "-").to_lowercase(),
+                design_report::status_name(c.status)
+                    .replace(' ', "-")
+                    .to_lowercase(),
                 num(c.value, 3),
                 num(c.limit, 3),
                 num(c.margin, 3),

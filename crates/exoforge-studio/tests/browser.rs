@@ -35,7 +35,11 @@ impl Drop for Driver {
 }
 
 fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
 }
 
 fn screenshots_dir() -> PathBuf {
@@ -61,7 +65,10 @@ async fn js(c: &Client, script: &str) -> Value {
 }
 
 async fn generation(c: &Client) -> u64 {
-    js(c, "return Number(document.body.dataset.generation || 0);").await.as_u64().unwrap_or(0)
+    js(c, "return Number(document.body.dataset.generation || 0);")
+        .await
+        .as_u64()
+        .unwrap_or(0)
 }
 
 /// Waits until the page has applied a server response after generation `g`.
@@ -71,7 +78,10 @@ fn after(c: &Client, g: u64) -> impl std::future::Future<Output = ()> + '_ {
     async move {
         let start = Instant::now();
         while generation(c).await <= g {
-            assert!(start.elapsed() < Duration::from_secs(60), "the page did not update (waiting at {at})");
+            assert!(
+                start.elapsed() < Duration::from_secs(60),
+                "the page did not update (waiting at {at})"
+            );
             tokio::time::sleep(Duration::from_millis(20)).await;
         }
     }
@@ -80,28 +90,58 @@ fn after(c: &Client, g: u64) -> impl std::future::Future<Output = ()> + '_ {
 async fn open(c: &Client, url: &str) {
     c.goto(url).await.unwrap();
     let start = Instant::now();
-    while js(c, "return document.body && document.body.dataset.ready === '1' && !!window.__exoforge;").await != json!(true) {
-        assert!(start.elapsed() < Duration::from_secs(60), "the page did not load its script");
+    while js(
+        c,
+        "return document.body && document.body.dataset.ready === '1' && !!window.__exoforge;",
+    )
+    .await
+        != json!(true)
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the page did not load its script"
+        );
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
 }
 
 async fn el(c: &Client, css: &str) -> Element {
-    c.wait().at_most(Duration::from_secs(30)).for_element(Locator::Css(css)).await.unwrap_or_else(|e| panic!("{css}: {e}"))
+    c.wait()
+        .at_most(Duration::from_secs(30))
+        .for_element(Locator::Css(css))
+        .await
+        .unwrap_or_else(|e| panic!("{css}: {e}"))
 }
 
 /// The element's text content (also of a panel in a tab not shown).
 async fn text(c: &Client, css: &str) -> String {
     let e = el(c, css).await;
-    let v = c.execute("return arguments[0].textContent;", vec![serde_json::to_value(&e).unwrap()]).await.unwrap();
+    let v = c
+        .execute(
+            "return arguments[0].textContent;",
+            vec![serde_json::to_value(&e).unwrap()],
+        )
+        .await
+        .unwrap();
     v.as_str().unwrap_or("").trim().to_string()
 }
 
 /// Types `value` into the input (replacing what is there) and leaves it, as a user does.
 async fn type_into(c: &Client, css: &str, value: &str) {
     let e = el(c, css).await;
-    c.execute("arguments[0].focus(); arguments[0].select();", vec![serde_json::to_value(&e).unwrap()]).await.unwrap();
-    e.send_keys(&format!("{}{value}{}", char::from(Key::Backspace), char::from(Key::Tab))).await.unwrap();
+    c.execute(
+        "arguments[0].focus(); arguments[0].select();",
+        vec![serde_json::to_value(&e).unwrap()],
+    )
+    .await
+    .unwrap();
+    e.send_keys(&format!(
+        "{}{value}{}",
+        char::from(Key::Backspace),
+        char::from(Key::Tab)
+    ))
+    .await
+    .unwrap();
 }
 
 async fn shot(c: &Client, name: &str) {
@@ -110,17 +150,35 @@ async fn shot(c: &Client, name: &str) {
 }
 
 async fn no_js_errors(c: &Client, journey: &str) {
-    let errors = js(c, "return window.__exoforge ? window.__exoforge.errors : ['the page script did not run'];").await;
+    let errors = js(
+        c,
+        "return window.__exoforge ? window.__exoforge.errors : ['the page script did not run'];",
+    )
+    .await;
     assert_eq!(errors, json!([]), "{journey}: JavaScript errors");
 }
 
 fn design(catalog: &Path, person: Option<PersonFile>) -> DesignRun {
-    let cfg = DesignFile { person, ..Default::default() };
-    design_from_file(&cfg, None, CatalogChoice::Path(catalog.to_path_buf()), DataPolicy::DEFAULT, None, None, &|_, _, _| {}).unwrap()
+    let cfg = DesignFile {
+        person,
+        ..Default::default()
+    };
+    design_from_file(
+        &cfg,
+        None,
+        CatalogChoice::Path(catalog.to_path_buf()),
+        DataPolicy::DEFAULT,
+        None,
+        None,
+        &|_, _, _| {},
+    )
+    .unwrap()
 }
 
 fn chosen_motor(d: &DesignRun, k: usize) -> String {
-    d.outcome.design[k].map_or("NONE PASSES".into(), |c| d.parts.motor_specs[c.motor].key.clone())
+    d.outcome.design[k].map_or("NONE PASSES".into(), |c| {
+        d.parts.motor_specs[c.motor].key.clone()
+    })
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -129,7 +187,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn big_person() -> PersonFile {
-    PersonFile { sex: Some("male".into()), stature_m: Some(1.80), mass_kg: Some(95.0), bsp: None }
+    PersonFile {
+        sex: Some("male".into()),
+        stature_m: Some(1.80),
+        mass_kg: Some(95.0),
+        bsp: None,
+    }
 }
 
 /// Open with no arguments: the default design (as `exoforge design`), then the recompute
@@ -140,11 +203,26 @@ async fn default_design(c: &Client) {
     open(c, &url).await;
     let expected = design(&catalog, None);
     for (k, j) in expected.model.joints.iter().enumerate() {
-        assert_eq!(text(c, &format!("#chosen tr[data-joint='{}'] td.motor", j.name)).await, chosen_motor(&expected, k));
+        assert_eq!(
+            text(c, &format!("#chosen tr[data-joint='{}'] td.motor", j.name)).await,
+            chosen_motor(&expected, k)
+        );
     }
-    assert_eq!(el(c, "#f-mass_kg").await.prop("value").await.unwrap().as_deref(), Some("56.7"));
+    assert_eq!(
+        el(c, "#f-mass_kg")
+            .await
+            .prop("value")
+            .await
+            .unwrap()
+            .as_deref(),
+        Some("56.7")
+    );
     shot(c, "1-default-torques").await;
-    el(c, "nav.tabs button[data-tab='design']").await.click().await.unwrap();
+    el(c, "nav.tabs button[data-tab='design']")
+        .await
+        .click()
+        .await
+        .unwrap();
     shot(c, "1-default-design").await;
     // Live recompute of the default study: the supply voltage typed as its default (48 V)
     // and cleared (the default again) re-runs the same study.
@@ -157,8 +235,16 @@ async fn default_design(c: &Client) {
     let t = js(c, "return window.__exoforge.timings;").await;
     let t = t.as_array().unwrap();
     assert_eq!(t.len(), 12, "{t:?}");
-    let server: Vec<f64> = t.iter().skip(2).map(|x| x["recompute_ms"].as_f64().unwrap()).collect();
-    let round: Vec<f64> = t.iter().skip(2).map(|x| x["round_trip_ms"].as_f64().unwrap()).collect();
+    let server: Vec<f64> = t
+        .iter()
+        .skip(2)
+        .map(|x| x["recompute_ms"].as_f64().unwrap())
+        .collect();
+    let round: Vec<f64> = t
+        .iter()
+        .skip(2)
+        .map(|x| x["round_trip_ms"].as_f64().unwrap())
+        .collect();
     println!(
         "STUDIO TIMING (default study, {} build, median of 10): server recompute {:.1} ms (min {:.1}, max {:.1}); browser round trip {:.1} ms (min {:.1}, max {:.1})",
         if cfg!(debug_assertions) { "debug" } else { "release" },
@@ -170,7 +256,11 @@ async fn default_design(c: &Client) {
         round.iter().cloned().fold(0.0, f64::max),
     );
     for (k, j) in expected.model.joints.iter().enumerate() {
-        assert_eq!(text(c, &format!("#chosen tr[data-joint='{}'] td.motor", j.name)).await, chosen_motor(&expected, k), "the same study");
+        assert_eq!(
+            text(c, &format!("#chosen tr[data-joint='{}'] td.motor", j.name)).await,
+            chosen_motor(&expected, k),
+            "the same study"
+        );
     }
     no_js_errors(c, "default design").await;
 }
@@ -188,17 +278,33 @@ async fn heavier_person(c: &Client) {
     let g = generation(c).await;
     type_into(c, "#f-mass_kg", "95").await;
     after(c, g).await;
-    let cfg = DesignFile { person: Some(big_person()), ..Default::default() };
-    let torques = study_from_file(&cfg, None).unwrap().prepare().unwrap().torques().unwrap();
+    let cfg = DesignFile {
+        person: Some(big_person()),
+        ..Default::default()
+    };
+    let torques = study_from_file(&cfg, None)
+        .unwrap()
+        .prepare()
+        .unwrap()
+        .torques()
+        .unwrap();
     for j in &torques.joints {
         assert_eq!(
-            text(c, &format!("#torque-table tr[data-joint='{}'] td.peak", j.joint)).await,
+            text(
+                c,
+                &format!("#torque-table tr[data-joint='{}'] td.peak", j.joint)
+            )
+            .await,
             format!("{:.2}", j.peak_abs_torque_nm),
             "{} peak torque is the library's",
             j.joint
         );
     }
-    assert_ne!(text(c, "#torque-table tr[data-joint='hip'] td.peak").await, before, "the torques changed");
+    assert_ne!(
+        text(c, "#torque-table tr[data-joint='hip'] td.peak").await,
+        before,
+        "the torques changed"
+    );
     let expected = design(&catalog, Some(big_person()));
     let default = design(&catalog, None);
     let mut changed = false;
@@ -208,8 +314,20 @@ async fn heavier_person(c: &Client) {
         changed |= shown != chosen_motor(&default, k);
     }
     assert!(changed, "the chosen parts changed");
-    assert_eq!(el(c, "#f-person").await.prop("value").await.unwrap().as_deref(), Some("table"));
-    el(c, "nav.tabs button[data-tab='design']").await.click().await.unwrap();
+    assert_eq!(
+        el(c, "#f-person")
+            .await
+            .prop("value")
+            .await
+            .unwrap()
+            .as_deref(),
+        Some("table")
+    );
+    el(c, "nav.tabs button[data-tab='design']")
+        .await
+        .click()
+        .await
+        .unwrap();
     shot(c, "2-mass-95kg-design").await;
     no_js_errors(c, "heavier person").await;
 }
@@ -219,26 +337,66 @@ async fn added_motor_is_a_candidate(c: &Client) {
     let dir = tempfile::tempdir().unwrap();
     let (url, _catalog) = server(dir.path()).await;
     open(c, &url).await;
-    el(c, "nav.tabs button[data-tab='catalog']").await.click().await.unwrap();
-    for (id, v) in [("part", "STUDIO-QDD-1"), ("kind", "quasi-direct-drive"), ("manufacturer", "Studio test"), ("peak_torque_Nm", "120"), ("rotor_inertia_gcm2", "564.5"), ("mass_g", "700"), ("source", "browser test, figures of AK80-64 KV80")] {
-        el(c, &format!("#cat-{id}")).await.send_keys(v).await.unwrap();
+    el(c, "nav.tabs button[data-tab='catalog']")
+        .await
+        .click()
+        .await
+        .unwrap();
+    for (id, v) in [
+        ("part", "STUDIO-QDD-1"),
+        ("kind", "quasi-direct-drive"),
+        ("manufacturer", "Studio test"),
+        ("peak_torque_Nm", "120"),
+        ("rotor_inertia_gcm2", "564.5"),
+        ("mass_g", "700"),
+        ("source", "browser test, figures of AK80-64 KV80"),
+    ] {
+        el(c, &format!("#cat-{id}"))
+            .await
+            .send_keys(v)
+            .await
+            .unwrap();
     }
     el(c, "#cat-more").await.send_keys(QDD_MORE).await.unwrap();
     let g = generation(c).await;
     el(c, "#catalog-add button").await.click().await.unwrap();
     after(c, g).await;
-    assert_eq!(text(c, "#catalog-message").await, "added STUDIO-QDD-1 (motor)");
+    assert_eq!(
+        text(c, "#catalog-message").await,
+        "added STUDIO-QDD-1 (motor)"
+    );
     shot(c, "3-catalog-added").await;
-    el(c, "nav.tabs button[data-tab='design']").await.click().await.unwrap();
-    el(c, "input.filter[data-table='cand-0']").await.send_keys("STUDIO-QDD").await.unwrap();
+    el(c, "nav.tabs button[data-tab='design']")
+        .await
+        .click()
+        .await
+        .unwrap();
+    el(c, "input.filter[data-table='cand-0']")
+        .await
+        .send_keys("STUDIO-QDD")
+        .await
+        .unwrap();
     let visible = js(c, "return Array.from(document.querySelectorAll('#cand-0 tbody tr')).filter(r => !r.hidden).map(r => r.querySelector('td.name').textContent);").await;
-    assert_eq!(visible, json!(["STUDIO-QDD-1"]), "found among the hip's candidates");
-    assert_eq!(text(c, "#chosen tr[data-joint='hip'] td.motor").await, "STUDIO-QDD-1");
+    assert_eq!(
+        visible,
+        json!(["STUDIO-QDD-1"]),
+        "found among the hip's candidates"
+    );
+    assert_eq!(
+        text(c, "#chosen tr[data-joint='hip'] td.motor").await,
+        "STUDIO-QDD-1"
+    );
     // Its every check, opened from its row.
     let g = generation(c).await;
-    el(c, "#cand-0 tbody tr:not([hidden]) button.checks").await.click().await.unwrap();
+    el(c, "#cand-0 tbody tr:not([hidden]) button.checks")
+        .await
+        .click()
+        .await
+        .unwrap();
     after(c, g).await;
-    assert!(text(c, "#cand-0 tr.expanded caption").await.contains("STUDIO-QDD-1"));
+    assert!(text(c, "#cand-0 tr.expanded caption")
+        .await
+        .contains("STUDIO-QDD-1"));
     shot(c, "3-candidate-checks").await;
     no_js_errors(c, "added motor").await;
 }
@@ -255,9 +413,25 @@ async fn invalid_stature(c: &Client) {
     after(c, g).await;
     let msg = text(c, "#err-stature_m").await;
     assert!(msg.contains("stature_m = 9 is out of range"), "{msg}");
-    assert_eq!(el(c, "#f-stature_m").await.attr("aria-invalid").await.unwrap().as_deref(), Some("true"));
-    assert_eq!(js(c, "return document.getElementById('results').innerHTML;").await, results, "the results are unchanged");
-    assert_eq!(common::catalog_keys(&catalog), keys, "the catalog is unchanged");
+    assert_eq!(
+        el(c, "#f-stature_m")
+            .await
+            .attr("aria-invalid")
+            .await
+            .unwrap()
+            .as_deref(),
+        Some("true")
+    );
+    assert_eq!(
+        js(c, "return document.getElementById('results').innerHTML;").await,
+        results,
+        "the results are unchanged"
+    );
+    assert_eq!(
+        common::catalog_keys(&catalog),
+        keys,
+        "the catalog is unchanged"
+    );
     shot(c, "4-invalid-stature").await;
     no_js_errors(c, "invalid stature").await;
 }
@@ -271,27 +445,67 @@ async fn save_reopen_and_report(c: &Client) {
     type_into(c, "#f-safety_factor", "1.3").await;
     after(c, g).await;
     let motor_saved = text(c, "#chosen tr[data-joint='hip'] td.motor").await;
-    el(c, "nav.tabs button[data-tab='saved']").await.click().await.unwrap();
-    el(c, "#save-name").await.send_keys("safety factor 1.3").await.unwrap();
-    el(c, "#save-note").await.send_keys("journey").await.unwrap();
+    el(c, "nav.tabs button[data-tab='saved']")
+        .await
+        .click()
+        .await
+        .unwrap();
+    el(c, "#save-name")
+        .await
+        .send_keys("safety factor 1.3")
+        .await
+        .unwrap();
+    el(c, "#save-note")
+        .await
+        .send_keys("journey")
+        .await
+        .unwrap();
     let g = generation(c).await;
     el(c, "#save-form button").await.click().await.unwrap();
     after(c, g).await;
-    assert_eq!(text(c, "#saved tbody tr td.name").await, "safety factor 1.3");
+    assert_eq!(
+        text(c, "#saved tbody tr td.name").await,
+        "safety factor 1.3"
+    );
     // Another edit, a reload: the saved one is listed and reopens with its inputs.
     let g = generation(c).await;
     type_into(c, "#f-safety_factor", "1.6").await;
     after(c, g).await;
     c.refresh().await.unwrap();
     open(c, &c.current_url().await.unwrap().to_string()).await;
-    assert_eq!(el(c, "#f-safety_factor").await.prop("value").await.unwrap().as_deref(), Some("1.6"));
-    el(c, "nav.tabs button[data-tab='saved']").await.click().await.unwrap();
+    assert_eq!(
+        el(c, "#f-safety_factor")
+            .await
+            .prop("value")
+            .await
+            .unwrap()
+            .as_deref(),
+        Some("1.6")
+    );
+    el(c, "nav.tabs button[data-tab='saved']")
+        .await
+        .click()
+        .await
+        .unwrap();
     el(c, "#saved a.reopen").await.click().await.unwrap();
     open(c, &c.current_url().await.unwrap().to_string()).await;
     assert!(c.current_url().await.unwrap().as_str().ends_with("/?run=1"));
-    assert!(text(c, "#saved-panel .message").await.contains("reopened saved study 1"));
-    assert_eq!(el(c, "#f-safety_factor").await.prop("value").await.unwrap().as_deref(), Some("1.3"));
-    assert_eq!(text(c, "#chosen tr[data-joint='hip'] td.motor").await, motor_saved);
+    assert!(text(c, "#saved-panel .message")
+        .await
+        .contains("reopened saved study 1"));
+    assert_eq!(
+        el(c, "#f-safety_factor")
+            .await
+            .prop("value")
+            .await
+            .unwrap()
+            .as_deref(),
+        Some("1.3")
+    );
+    assert_eq!(
+        text(c, "#chosen tr[data-joint='hip'] td.motor").await,
+        motor_saved
+    );
     shot(c, "5-reopened").await;
     // The report, as the download link fetches it.
     let r = c
@@ -302,12 +516,21 @@ async fn save_reopen_and_report(c: &Client) {
         .await
         .unwrap();
     assert_eq!(r["status"], 200);
-    assert_eq!(r["disposition"], "attachment; filename=\"exoforge-design-report.html\"");
+    assert_eq!(
+        r["disposition"],
+        "attachment; filename=\"exoforge-design-report.html\""
+    );
     let html = r["html"].as_str().unwrap();
     assert!(html.contains("<h1>Exoforge drivetrain design</h1>"));
     assert_ne!(motor_saved, "NONE PASSES");
-    assert!(html.contains(&motor_saved), "the report names the chosen motor {motor_saved}");
-    assert!(html.matches("<svg").count() >= 4, "torque, operating-point and candidate plots");
+    assert!(
+        html.contains(&motor_saved),
+        "the report names the chosen motor {motor_saved}"
+    );
+    assert!(
+        html.matches("<svg").count() >= 4,
+        "torque, operating-point and candidate plots"
+    );
     no_js_errors(c, "save, reopen, report").await;
 }
 
@@ -332,7 +555,10 @@ async fn journeys_in_headless_chromium() {
     );
     let start = Instant::now();
     while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-        assert!(start.elapsed() < Duration::from_secs(20), "chromedriver did not listen on port {port}");
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "chromedriver did not listen on port {port}"
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
     let profile = tempfile::tempdir().unwrap();

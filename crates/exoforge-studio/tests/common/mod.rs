@@ -1,8 +1,8 @@
 //! Shared by the studio's tests: a studio over its own temporary catalog, and multipart bodies.
 #![allow(dead_code)]
 
-use exoforge_study::catalog::CatalogChoice;
 use exoforge_studio::{Config, Studio};
+use exoforge_study::catalog::CatalogChoice;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -25,7 +25,10 @@ pub fn multipart(fields: &[(&str, &str)], files: &[(&str, &str, &[u8])]) -> (Str
     let boundary = "exoforgeTestBoundary7MA4YWxkTrZu0gW";
     let mut b = Vec::new();
     for (k, v) in fields {
-        b.extend(format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{k}\"\r\n\r\n{v}\r\n").as_bytes());
+        b.extend(
+            format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{k}\"\r\n\r\n{v}\r\n")
+                .as_bytes(),
+        );
     }
     for (k, f, bytes) in files {
         b.extend(
