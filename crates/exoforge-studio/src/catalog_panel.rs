@@ -152,7 +152,7 @@ pub fn panel(entries: &[Entry], o: &Outcome) -> String {
 /// Every field of one part, column (with its unit) and value.
 pub fn part_fields(e: &Entry) -> String {
     let r = &e.record;
-    let mut s = format!("<table class=\"data fields\"><caption>{}</caption><thead><tr><th>column (unit in the name)</th><th>value</th></tr></thead><tbody>", esc(&r.part().to_string()));
+    let mut s = format!("<table class=\"data fields\"><caption>{}</caption><thead><tr><th>column (unit in the name)</th><th>value</th></tr></thead><tbody>", esc(r.part()));
     for (f, v) in r.category.fields().iter().zip(&r.values) {
         if v.is_null() {
             continue;

@@ -77,7 +77,7 @@ pub async fn population_start(State(s): State<Shared>, m: Multipart) -> Response
         (Ok(a), Ok(b), Ok(c), Ok(d)) => (a, b, c, d),
         (Err(e), ..) | (_, Err(e), ..) | (_, _, Err(e), _) | (.., Err(e)) => return e,
     };
-    if !((1.0..=1e6).contains(&n) && n.fract() == 0.0) || !(seed >= 0.0 && seed.fract() == 0.0) {
+    if !((1.0..=1e6).contains(&n) && n.fract() == 0.0 && seed >= 0.0 && seed.fract() == 0.0) {
         return bad_request(format!("subjects N = {n}, seed = {seed}; allowed: N a whole number from 1 to 1000000 (the page's limit; the CLI takes more), seed a whole number ≥ 0"));
     }
     let sex = if field("sex") == "female" {
@@ -255,7 +255,7 @@ pub async fn hydraulics(State(s): State<Shared>) -> Response {
         }
         h += "</tbody></table><div class=\"charts\">";
         let pct: Vec<f64> = model.prepared.cycle_fractions().iter().map(|f| 100.0 * f).collect();
-        let charts: [(&str, &str, f64, fn(&exoforge_study::hydraulic::JointResult) -> Vec<f64>); 3] = [
+        let charts: [(&str, &str, f64, PerSample); 3] = [
             ("Cylinder length", "length (mm)", 1e3, |j| j.samples.iter().flatten().map(|s| s.state.length_m).collect()),
             ("Piston velocity", "velocity (m/s)", 1.0, |j| j.samples.iter().flatten().map(|s| s.state.rate_mps).collect()),
             ("Required supply pressure", "pressure (MPa)", 1e-6, |j| j.pressure_pa.clone()),
@@ -283,6 +283,9 @@ pub async fn hydraulics(State(s): State<Shared>) -> Response {
         Err(r) => r,
     }
 }
+
+/// One value per stride sample of a joint's cylinder.
+type PerSample = fn(&exoforge_study::hydraulic::JointResult) -> Vec<f64>;
 
 /// The Control panel: not served (see the message).
 pub async fn control() -> Response {

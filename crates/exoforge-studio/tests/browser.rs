@@ -472,7 +472,7 @@ async fn save_reopen_and_report(c: &Client) {
     type_into(c, "#f-safety_factor", "1.6").await;
     after(c, g).await;
     c.refresh().await.unwrap();
-    open(c, &c.current_url().await.unwrap().to_string()).await;
+    open(c, c.current_url().await.unwrap().as_ref()).await;
     assert_eq!(
         el(c, "#f-safety_factor")
             .await
@@ -488,7 +488,7 @@ async fn save_reopen_and_report(c: &Client) {
         .await
         .unwrap();
     el(c, "#saved a.reopen").await.click().await.unwrap();
-    open(c, &c.current_url().await.unwrap().to_string()).await;
+    open(c, c.current_url().await.unwrap().as_ref()).await;
     assert!(c.current_url().await.unwrap().as_str().ends_with("/?run=1"));
     assert!(text(c, "#saved-panel .message")
         .await
