@@ -365,11 +365,14 @@ mod tests {
         assert!(svg.starts_with("<svg"));
         assert!(!svg.contains("<b>"), "labels are escaped");
         assert!(svg.contains("&lt;b&gt;one"));
-        assert_eq!(
-            svg.matches("<polyline").count(),
-            2 + 2,
-            "two lines + two legend marks"
-        );
+        // Each series: its line and its legend mark, in its colour (the NaN point skipped).
+        for color in ["#1F77B4", "#D62728"] {
+            assert_eq!(
+                svg.matches(&format!("stroke=\"{color}\"")).count(),
+                2,
+                "{color}"
+            );
+        }
     }
 
     #[test]
@@ -379,9 +382,16 @@ mod tests {
         let svg = histogram("<t>", &q, &[("P50", 10.0)]);
         assert!(svg.contains("&lt;t&gt;"));
         let heights: Vec<&str> = svg
-            .split("height=\"")
+            .split("<rect")
             .skip(1)
-            .map(|s| s.split('"').next().unwrap())
+            .map(|r| {
+                r.split(" height=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap()
+            })
             .collect();
         assert_eq!(heights.len(), 20);
         assert!(heights.iter().all(|h| *h == heights[0]), "{heights:?}");
