@@ -150,6 +150,7 @@ document.addEventListener("click", async (e) => {
     row.insertAdjacentElement("afterend", tr);
     bump();
   } else if (t.classList.contains("remove-part")) {
+    if (!window.confirm("Remove " + t.dataset.key + " from the catalog?")) return;
     const d = new FormData();
     d.append("key", t.dataset.key);
     const res = await post("/catalog/remove", d);

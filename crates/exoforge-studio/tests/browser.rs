@@ -534,6 +534,53 @@ async fn save_reopen_and_report(c: &Client) {
     no_js_errors(c, "save, reopen, report").await;
 }
 
+/// A population run in the background: progress, then coverage and histograms; the
+/// hydraulic sizing of the same study.
+async fn population_and_hydraulics(c: &Client) {
+    let dir = tempfile::tempdir().unwrap();
+    let (url, _catalog) = server(dir.path()).await;
+    open(c, &url).await;
+    el(c, "nav.tabs button[data-tab='population']")
+        .await
+        .click()
+        .await
+        .unwrap();
+    type_into(c, "#population-form input[name='n']", "500").await;
+    let g = generation(c).await;
+    el(c, "#population-form button")
+        .await
+        .click()
+        .await
+        .unwrap();
+    after(c, g).await;
+    let coverage = text(c, "#coverage").await;
+    assert!(
+        coverage
+            .parse::<f64>()
+            .is_ok_and(|v| (0.0..=100.0).contains(&v)),
+        "{coverage}"
+    );
+    assert!(text(c, "#population-result p")
+        .await
+        .starts_with("500 subjects"));
+    shot(c, "6-population").await;
+    el(c, "nav.tabs button[data-tab='hydraulics']")
+        .await
+        .click()
+        .await
+        .unwrap();
+    let g = generation(c).await;
+    el(c, "#hydraulics-panel button")
+        .await
+        .click()
+        .await
+        .unwrap();
+    after(c, g).await;
+    assert!(text(c, "#hydraulics-panel h2").await == "Hydraulics");
+    shot(c, "6-hydraulics").await;
+    no_js_errors(c, "population and hydraulics").await;
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn journeys_in_headless_chromium() {
     if std::env::var("EXOFORGE_SKIP_BROWSER").as_deref() == Ok("1") {
@@ -584,5 +631,6 @@ async fn journeys_in_headless_chromium() {
     added_motor_is_a_candidate(&c).await;
     invalid_stature(&c).await;
     save_reopen_and_report(&c).await;
+    population_and_hydraulics(&c).await;
     c.close().await.unwrap();
 }
