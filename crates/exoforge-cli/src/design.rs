@@ -18,6 +18,10 @@ use exoforge_study::core::sizing::{
     Candidate, CheckId, CheckStatus, Evaluation, LoopStatus, RankBy, Requirements,
     RotorInertiaPolicy,
 };
+use exoforge_study::design::compare::Comparison;
+use exoforge_study::design::summary::{
+    failing as summary_failing, FailingCheck, PractitionerSummary,
+};
 use exoforge_study::design::{design_from_file, DesignRun};
 use exoforge_study::io::design_toml::DesignFile;
 use serde_json::{json, Value};
@@ -29,6 +33,9 @@ use std::time::Instant;
 pub enum DesignMethod {
     /// Exoforge: dynamic torques, every motor and gearbox check, mass feedback.
     Exoforge,
+    /// Exoforge's design with the support/swing model instead of a ground reaction (estimated
+    /// from the kinematics when the motion has none measured).
+    SupportSwing,
     /// Kavalieros et al. (2022): eq. (1)–(4) as printed, peak + one SD against nominal torque ×
     /// 160, side by side with Exoforge's result for the same inputs.
     Kavalieros2022,
@@ -61,6 +68,10 @@ pub struct DesignArgs {
     /// (catalog keys; a lone part is paired with its best partner).
     #[arg(long, value_name = "PART")]
     pub explain: Option<String>,
+    /// Check a given design at every sized joint beside the chosen one: 'MOTOR+GEARBOX' (or
+    /// 'MOTOR' for an integrated actuator; catalog keys). Repeatable.
+    #[arg(long, value_name = "DESIGN")]
+    pub compare: Vec<String>,
     #[arg(long, value_enum, default_value = "exoforge")]
     pub method: DesignMethod,
     /// Rank by mass (default), price or margin (overrides the config).
@@ -192,10 +203,14 @@ fn rank_by(args: &DesignArgs) -> Result<Option<RankBy>, CliError> {
 
 /// The design file of `--config` (the defaults without one).
 pub fn config(args: &DesignArgs) -> Result<DesignFile, CliError> {
-    Ok(match &args.config {
+    let mut cfg = match &args.config {
         Some(p) => DesignFile::read(p).map_err(|e| CliError::input(e.0))?,
         None => DesignFile::default(),
-    })
+    };
+    if args.method == DesignMethod::SupportSwing {
+        cfg.torque_method = Some("support-swing".into());
+    }
+    Ok(cfg)
 }
 
 /// The catalog of `--catalog` / `--bundled`.
@@ -229,9 +244,9 @@ pub fn execute(args: &DesignArgs) -> Result<DesignRun, CliError> {
 
 pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
     if args.actuation == Actuation::Hydraulic {
-        if args.method != DesignMethod::Exoforge {
+        if args.method == DesignMethod::Kavalieros2022 {
             return Err(CliError::input(
-                "--actuation hydraulic goes with --method exoforge (the default)",
+                "--actuation hydraulic goes with --method exoforge (the default) or support-swing",
             ));
         }
         return hydraulic::run(args);
@@ -255,9 +270,22 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
             "--explain prints one candidate's checks; --report writes the design's report: give one of them",
         ));
     }
+    if args.explain.is_some() && !args.compare.is_empty() {
+        return Err(CliError::input(
+            "--explain prints one candidate's checks; --compare checks whole designs side by side: give one of them",
+        ));
+    }
     let d = execute(args)?;
     if let Some(part) = &args.explain {
         return explain(&d, part);
+    }
+    if !args.compare.is_empty() {
+        let comparisons = args
+            .compare
+            .iter()
+            .map(|spec| d.compare(spec))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(compare_report(&d, &comparisons));
     }
     let mut report = summary(&d);
     if let Some(path) = &args.report {
@@ -512,9 +540,202 @@ fn summary(d: &DesignRun) -> Report {
             ));
         }
     }
+    let practitioner = d.summary(&d.options.energy);
+    for n in practitioner_notes(&practitioner) {
+        r.note(n);
+    }
     r.note(format!("run time {:.3} s", d.elapsed_s));
     r.metadata = metadata(d, &finals);
+    r.metadata.insert(
+        "practitioner_summary".into(),
+        serde_json::to_value(&practitioner).unwrap_or(Value::Null),
+    );
     r
+}
+
+/// Given designs beside the chosen one, per joint.
+fn compare_report(d: &DesignRun, comparisons: &[Comparison]) -> Report {
+    let columns = [
+        "joint",
+        "design",
+        "passed",
+        "mass_kg",
+        "min_margin",
+        "limiting_check",
+        "peak_torque_Nm",
+        "rms_torque_Nm",
+        "failing_checks",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut r = Report::new(
+        format!(
+            "Designs compared with the chosen one: {} on {}",
+            d.model.exo.name,
+            d.model.prepared.motion.motion().name
+        ),
+        columns,
+    );
+    r.note("each compared design carries its own mass on the model (one pass: a fixed design's mass does not depend on the demand); every check against that demand");
+    for (k, j) in d.model.joints.iter().enumerate() {
+        let req = d.with_design[k].requirements();
+        let finals = d.final_evaluations();
+        let chosen_failing = finals[k].map(|e| summary_failing(&e)).unwrap_or_default();
+        r.push(vec![
+            j.name.clone().into(),
+            format!(
+                "chosen: {}",
+                d.outcome.design[k].map_or("none passes".into(), |c| d.parts.candidate_name(&c))
+            )
+            .into(),
+            finals[k].map_or(Cell::Empty, |_| {
+                Cell::from(yes_no(chosen_failing.is_empty()))
+            }),
+            finals[k].and_then(|e| e.mass_kg).into(),
+            finals[k]
+                .map(|e| e.min_margin())
+                .filter(|m| m.is_finite())
+                .into(),
+            finals[k]
+                .and_then(|e| e.limiting().map(|l| l.name.to_string()))
+                .map_or(Cell::Empty, Cell::from),
+            req.peak_torque_nm.into(),
+            req.rms_torque_nm.into(),
+            failing_text(&chosen_failing).into(),
+        ]);
+        for c in comparisons {
+            let cj = &c.joints[k];
+            r.push(vec![
+                j.name.clone().into(),
+                c.design.clone().into(),
+                Cell::from(yes_no(cj.passed)),
+                cj.mass_kg.into(),
+                Some(cj.min_margin).filter(|m| m.is_finite()).into(),
+                cj.limiting_check
+                    .map_or(Cell::Empty, |l| Cell::from(l.to_string())),
+                cj.peak_torque_nm.into(),
+                cj.rms_torque_nm.into(),
+                failing_text(&cj.failing).into(),
+            ]);
+        }
+    }
+    for c in comparisons {
+        if !c.derived_figures.is_empty() {
+            r.note(format!(
+                "{}: derived figures: {}",
+                c.design,
+                c.derived_figures.join("; ")
+            ));
+        }
+    }
+    r.metadata.insert(
+        "comparisons".into(),
+        serde_json::to_value(comparisons).unwrap_or(Value::Null),
+    );
+    r
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
+fn failing_text(f: &[FailingCheck]) -> String {
+    f.iter()
+        .map(|c| match (c.value, c.limit, c.margin) {
+            (Some(v), Some(l), Some(m)) => {
+                format!("{} {v:.4} vs {l:.4} {} (margin {m:.3})", c.check, c.unit)
+            }
+            _ => format!("{} ({})", c.check, c.status),
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The practitioner's summary in lines: chosen parts and sources, alternatives, energy, battery,
+/// mass budget, cost.
+fn practitioner_notes(s: &PractitionerSummary) -> Vec<String> {
+    let mut out = Vec::new();
+    let figure =
+        |v: Option<f64>, unit: &str| v.map_or("—".to_string(), |v| format!("{v:.3} {unit}"));
+    for j in &s.joints {
+        out.push(match &j.chosen {
+            Some(c) => format!(
+                "summary {}: {c} ({}), {} per drive{}; sources: {}",
+                j.joint,
+                j.technology.as_deref().unwrap_or(""),
+                figure(j.drive_mass_kg, "kg"),
+                if j.verified { "" } else { " — FAILS its checks with its own mass on the model (the loop did not settle on a passing choice)" },
+                j.sources.join("; ")
+            ),
+            None => format!("summary {}: no candidate passes every check", j.joint),
+        });
+        for a in &j.alternatives {
+            let failing: Vec<String> = a
+                .failing
+                .iter()
+                .map(|f| match f.margin {
+                    Some(m) => format!("{} (margin {m:.3})", f.check),
+                    None => format!("{} ({})", f.check, f.status),
+                })
+                .collect();
+            out.push(format!(
+                "summary {} {}: {} ({}), {}{}; {}",
+                j.joint,
+                a.role,
+                a.candidate,
+                a.technology,
+                figure(a.mass_kg, "kg"),
+                a.mass_difference_kg
+                    .map_or(String::new(), |d| format!(" ({d:+.3} kg)")),
+                if failing.is_empty() {
+                    "passes every check".to_string()
+                } else {
+                    format!("fails {}", failing.join(", "))
+                }
+            ));
+        }
+        match (&j.energy, &j.energy_note) {
+            (Some(e), note) => out.push(format!(
+                "summary {} energy per stride (one drive): {}{:.2} J drawn = motor work {:.2} J − {:.2} J returned by the joint + copper losses {:.2} J − regenerated {:.2} J; joint work +{:.2} / {:.2} J; peak electrical power {:.1} W",
+                j.joint, if note.is_some() { "≥ " } else { "" }, e.drawn_j, e.motor_positive_work_j, -e.motor_negative_work_j, e.copper_loss_j, e.regenerated_j,
+                j.joint_positive_work_j, j.joint_negative_work_j, e.peak_electrical_power_w
+            ) + &note.as_ref().map_or(String::new(), |n| format!(" ({n})"))),
+            (None, Some(n)) => out.push(format!("summary {} energy: unknown ({n})", j.joint)),
+            (None, None) => {}
+        }
+    }
+    out.push(format!(
+        "summary energy{}: {} per stride (both legs), mean electrical power {}; {:.2} h of walking = {} of cells ({:.0} Wh/kg) = {}",
+        if s.energy_is_lower_bound { " (lower bounds: copper losses of a drive unknown)" } else { "" },
+        figure(s.energy_per_stride_j, "J"),
+        figure(s.mean_electrical_power_w, "W"),
+        s.options.walking_time_h,
+        figure(s.battery_energy_wh, "Wh"),
+        s.options.energy_density_wh_per_kg,
+        figure(s.battery_cell_mass_kg, "kg"),
+    ));
+    let items: Vec<String> = s
+        .mass_budget
+        .iter()
+        .map(|m| format!("{} {:.3} kg", m.item, m.mass_kg))
+        .collect();
+    out.push(format!(
+        "summary worn mass (both legs): {:.3} kg = {}",
+        s.worn_mass_kg,
+        items.join(" + ")
+    ));
+    if let Some(c) = s.drives_cost {
+        out.push(format!(
+            "summary cost of the drives (both legs): {c:.0} {}",
+            s.currency.as_deref().unwrap_or("")
+        ));
+    }
+    out.extend(s.notes.iter().map(|n| format!("summary {n}")));
+    out
 }
 
 fn metadata(d: &DesignRun, finals: &[Option<Evaluation>]) -> serde_json::Map<String, Value> {

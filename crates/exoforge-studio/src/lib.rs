@@ -441,7 +441,8 @@ fn no_study() -> Response {
     bad_request("no study evaluated yet".into())
 }
 
-/// Every check of one candidate (`Parts::evaluation` against the final demand).
+/// Every check of one candidate (`Parts::evaluation` against the final demand), or a user's
+/// own `MOTOR+GEARBOX` at every joint (`DesignRun::compare`).
 async fn design_checks(State(s): State<Shared>, Query(q): Query<ChecksQuery>) -> Response {
     let Some(cur) = s.current() else {
         return no_study();
@@ -451,27 +452,18 @@ async fn design_checks(State(s): State<Shared>, Query(q): Query<ChecksQuery>) ->
     let Some(sel) = it.selections.get(q.joint) else {
         return bad_request(format!("no design joint {}", q.joint));
     };
-    let c = match (&q.pair, q.index) {
-        (Some(pair), _) => {
-            let (m, g) = pair
-                .split_once('+')
-                .map_or((pair.trim(), None), |(a, b)| (a.trim(), Some(b.trim())));
-            sel.candidates.iter().find(|c| {
-                d.parts.motor_specs[c.motor].key == m
-                    && c.gearbox.map(|g| d.parts.gearbox_specs[g].key.as_str()) == g
-            })
-        }
-        (None, Some(i)) => sel.candidates.get(i),
-        (None, None) => None,
-    };
-    let Some(c) = c else {
-        return bad_request(format!(
-            "{}: not a candidate at this joint (catalog keys MOTOR+GEARBOX; a geared motor alone; see the Catalog tab)",
-            q.pair.as_deref().unwrap_or("this index")
-        ));
+    if let Some(pair) = &q.pair {
+        // The user's own combination at every joint: the study's `--compare`.
+        return match d.compare(pair) {
+            Ok(c) => Html(view::comparison(&c)).into_response(),
+            Err(e) => bad_request(e.to_string()),
+        };
+    }
+    let Some(c) = q.index.and_then(|i| sel.candidates.get(i)) else {
+        return bad_request(format!("no candidate {:?} at joint {}", q.index, q.joint));
     };
     let e = d.parts.evaluation(&d.with_design[q.joint], c, &d.settings);
-    Html(view::checks_table(&d.candidate_name(c), &e)).into_response()
+    Html(view::checks_table(&d.candidate_name(c), &e.checks)).into_response()
 }
 
 /// Two or three candidates' checks side by side.

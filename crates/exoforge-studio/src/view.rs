@@ -8,7 +8,8 @@ use exoforge_present::design_report;
 use exoforge_present::escape as esc;
 use exoforge_present::plot::{self, RGBColor, Series, COLORS};
 use exoforge_study::catalog_db::DesignRun as SavedRun;
-use exoforge_study::core::sizing::{Candidate, CheckId, Evaluation, LoopStatus};
+use exoforge_study::core::sizing::{Candidate, Check, CheckId, Evaluation, LoopStatus};
+use exoforge_study::design::compare::Comparison;
 use exoforge_study::design::DesignRun;
 use exoforge_study::io::motions::bundled_motions;
 use exoforge_study::study::GroundSource;
@@ -316,6 +317,10 @@ pub fn torques_panel(t: &TorqueResult, bare: &TorqueResult) -> String {
         GroundSource::Measured { supported_mass_kg, feet_measured, .. } => format!(
             "the trial's measured ground reaction ({feet_measured} foot measured; its stride mean carries {supported_mass_kg:.2} kg), scaled to body + worn exoskeleton"
         ),
+        GroundSource::Estimated { hip_reconstructed, accuracy, .. } => format!(
+            "no force plate: estimated from the motion's kinematics{} ({accuracy}), scaled to body + worn exoskeleton",
+            if *hip_reconstructed { ", the hip trajectory rebuilt from the feet on the floor" } else { "" }
+        ),
         GroundSource::SupportSwing => "no force plate: the support/swing model".into(),
     };
     let mut s = format!(
@@ -542,6 +547,8 @@ pub fn design_panel(d: &DesignRun) -> String {
         s += &torque_charts[k];
         s += "</details>";
     }
+    s += "<h3>Practitioner's summary</h3>";
+    s += &design_report::practitioner_html(&d.summary(&d.options.energy));
     s += "<h3>Pareto: mass against smallest margin</h3>";
     s += &design_report::mass_margin_chart(d);
     s += "<p><a href=\"/export/report.html\" id=\"download-report\" download>download the HTML report</a> · <a href=\"/export/study.json\" download>JSON</a> · <a href=\"/export/design.csv\" download>CSV</a></p>";
@@ -549,9 +556,9 @@ pub fn design_panel(d: &DesignRun) -> String {
 }
 
 /// Every check of one candidate: value, limit, margin, unit, status, note.
-pub fn checks_table(name: &str, e: &Evaluation) -> String {
+pub fn checks_table(name: &str, checks: &[Check]) -> String {
     let mut s = format!("<table class=\"data checks\"><caption>{}: every check</caption><thead><tr><th>check</th><th>status</th><th>value</th><th>limit</th><th>margin (–)</th><th>unit</th><th>note</th></tr></thead><tbody>", esc(name));
-    for ch in &e.checks {
+    for ch in checks {
         let note = if ch.missing.is_empty() {
             ch.note.to_string()
         } else {
@@ -603,6 +610,57 @@ pub fn compare_table(names: &[String], evals: &[Evaluation]) -> String {
         s += "</tr>";
     }
     s + "</tbody></table>"
+}
+
+/// A given design at every sized joint beside the chosen one (`DesignRun::compare`, as
+/// `exoforge design --compare`), with every check.
+pub fn comparison(c: &Comparison) -> String {
+    let mut s = format!(
+        "<table class=\"data comparison\"><caption>{} at every joint, with its own mass on the model</caption><thead><tr><th>joint</th><th>passes</th><th>mass (kg)</th><th>price (catalog currency)</th><th>smallest margin (–)</th><th>limiting check</th><th>failing checks (margin –)</th><th>peak torque (N·m)</th><th>RMS torque (N·m)</th><th>chosen</th><th>chosen mass (kg)</th><th>chosen margin (–)</th></tr></thead><tbody>",
+        esc(&c.design)
+    );
+    for j in &c.joints {
+        let failing: Vec<String> = j
+            .failing
+            .iter()
+            .map(|f| {
+                format!(
+                    "{} ({})",
+                    f.check,
+                    f.margin.map_or(f.status.to_string(), |m| format!("{m:.3}"))
+                )
+            })
+            .collect();
+        let _ = write!(
+            s,
+            "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"note\">{}</td><td>{:.2}</td><td>{:.2}</td><td class=\"name\">{}</td><td>{}</td><td>{}</td></tr>",
+            if j.passed { "pass" } else { "fail" },
+            esc(&j.joint),
+            if j.passed { "yes" } else { "NO" },
+            num(j.mass_kg, 3),
+            num(j.price, 0),
+            num(Some(j.min_margin), 3),
+            esc(j.limiting_check.unwrap_or("—")),
+            esc(&failing.join(", ")),
+            j.peak_torque_nm,
+            j.rms_torque_nm,
+            esc(j.chosen.as_deref().unwrap_or("none passes")),
+            num(j.chosen_mass_kg, 3),
+            num(j.chosen_min_margin, 3),
+        );
+    }
+    s += "</tbody></table>";
+    for j in &c.joints {
+        s += &checks_table(&format!("{}: {}", j.joint, c.design), &j.checks);
+    }
+    if !c.derived_figures.is_empty() {
+        let _ = write!(
+            s,
+            "<p class=\"muted small\">derived figures: {}</p>",
+            esc(&c.derived_figures.join("; "))
+        );
+    }
+    s
 }
 
 /// The Saved studies panel: save form, list with reopen and export links.

@@ -164,6 +164,21 @@ async fn script_in_a_part_name_a_file_name_and_a_note_is_escaped_in_every_view()
         assert_eq!(st, StatusCode::OK, "{uri}: {html}");
         assert_escaped(uri, &html);
     }
+    // The user's own combination at every joint: the study's `compare`, escaped.
+    let (st, html) = send(
+        &app,
+        get("/design/checks?joint=0&pair=%3Cscript%3Ealert(1)%3C%2Fscript%3EQDD"),
+    )
+    .await;
+    assert_eq!(st, StatusCode::OK, "{html}");
+    assert!(
+        html.contains("at every joint, with its own mass on the model"),
+        "{html}"
+    );
+    assert_escaped("compare", &html);
+    let (st, html) = send(&app, get("/design/checks?joint=0&pair=NO-SUCH%2BPART")).await;
+    assert_eq!(st, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(html.contains("no motor &#39;NO-SUCH&#39;"), "{html}");
     let (_, report) = send(&app, get("/export/report.html")).await;
     assert!(
         report.contains("&lt;script&gt;alert(1)&lt;/script&gt;QDD"),
@@ -402,7 +417,7 @@ async fn an_uploaded_motion_population_and_hydraulics_are_library_results() {
     assert!(v["results"]
         .as_str()
         .unwrap()
-        .contains("no force plate: the support/swing model"));
+        .contains("no force plate: estimated from the motion&#39;s kinematics"));
     // The same numbers as the library on the same file.
     let kept = dir.path().join("my_walk.csv");
     let cfg = exoforge_study::io::design_toml::DesignFile {
