@@ -251,6 +251,14 @@ fn bad_part_files_are_refused_with_the_reason() {
             ),
             "sketch relative accuracy 0.01",
         ),
+        (
+            &text.replacen(
+                "\"zero_count\": 0",
+                "\"zero_count\": 18446744073709551615",
+                1,
+            ),
+            "do not add up",
+        ),
     ];
     for (bad, want) in cases {
         assert_ne!(bad, text);

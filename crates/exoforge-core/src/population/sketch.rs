@@ -110,8 +110,21 @@ impl TryFrom<SketchData> for DdSketch {
 
     fn try_from(d: SketchData) -> Result<Self, SketchError> {
         let mut s = DdSketch::new(d.relative_accuracy)?;
-        let buckets = d.zero_count + d.positive.total() + d.negative.total();
-        if buckets != d.count {
+        let total = |st: &Store| {
+            let fits = i32::try_from(st.counts.len())
+                .ok()
+                .and_then(|len| st.offset.checked_add(len))
+                .is_some();
+            st.counts
+                .iter()
+                .try_fold(0u64, |a, &c| a.checked_add(c))
+                .filter(|_| fits)
+        };
+        let buckets = total(&d.positive)
+            .zip(total(&d.negative))
+            .and_then(|(p, n)| p.checked_add(n)?.checked_add(d.zero_count))
+            .unwrap_or(u64::MAX);
+        if buckets != d.count || d.count == u64::MAX {
             return Err(SketchError::Count {
                 buckets,
                 count: d.count,

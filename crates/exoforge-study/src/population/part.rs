@@ -142,6 +142,13 @@ impl PopulationPart {
             ));
         }
         let r = part.subjects;
+        if r.total > super::MAX_SUBJECTS {
+            return Err(format!(
+                "{} subjects; allowed: at most {}",
+                r.total,
+                super::MAX_SUBJECTS
+            ));
+        }
         if part.shard.range(r.total) != (r.start..r.end) {
             return Err(format!(
                 "subjects {}..{} are not shard {} of {} subjects",
@@ -157,8 +164,24 @@ impl PopulationPart {
                 r.end
             ));
         }
-        let in_groups: u64 = part.stats.groups.values().map(|g| g.count()).sum();
-        if in_groups != n || part.stats.coverage.as_ref().is_some_and(|c| c.n != n) {
+        let in_groups = part
+            .stats
+            .groups
+            .values()
+            .try_fold(0u64, |a, g| a.checked_add(g.count()));
+        let coverage_ok = part.stats.coverage.as_ref().is_none_or(|c| {
+            let binding = c
+                .binding
+                .iter()
+                .flatten()
+                .try_fold(0u64, |a, &b| a.checked_add(b));
+            c.n == n
+                && c.covered <= n
+                && c.scale.count() == n
+                && binding == Some(n)
+                && c.failures.iter().flatten().all(|&f| f <= n)
+        });
+        if in_groups != Some(n) || !coverage_ok || part.stats.by_similarity > n {
             return Err(format!(
                 "group or coverage counts do not add up to the part's {n} subjects"
             ));
