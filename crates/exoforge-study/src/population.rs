@@ -4,7 +4,9 @@
 //! not depend on the number of threads. docs/population.md.
 //!
 //! # Library API (the CLI and the Python package call these)
-//! * [`PopulationSetup::new`]`(&Study, BspModel)`: the stride, tables and exoskeleton, once.
+//! * [`PopulationSetup::new`]`(&Study, BspModel)`: the stride, tables and exoskeleton, once,
+//!   and per table the reference person of the similarity law
+//!   (`exoforge_core::population::similarity`); [`PopulationSetup::evaluate`] is one subject.
 //! * [`fitted_model`] / [`SubjectSource`]: who is evaluated.
 //! * [`run_shard`]`(&setup, &source, Option<Capability>, Shard, threads) -> PopulationPart`:
 //!   the statistics of shard `I/N` (contiguous subject indices, [`Shard::range`]); [`Shard::WHOLE`]
@@ -53,7 +55,8 @@ pub const CHUNK: u64 = 1024;
 pub const BATCH: u64 = 16 * CHUNK;
 /// Most worker threads a run may ask for.
 pub const MAX_THREADS: usize = 256;
-/// Most subjects one run may hold (≈ 12 h at 42 µs each on two cores; shard larger studies).
+/// Most subjects one run may hold (≈ 50 min at 6 µs of CPU each on two cores; shard larger
+/// studies).
 pub const MAX_SUBJECTS: u64 = 1_000_000_000;
 
 /// The stride every subject performs, their tables and exoskeleton.
