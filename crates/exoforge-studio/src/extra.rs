@@ -15,8 +15,7 @@ use exoforge_study::core::population::{Scratch, Subject, METRIC_NAMES};
 use exoforge_study::design::{study_from_file, DesignRun};
 use exoforge_study::hydraulic::LegInputs;
 use exoforge_study::population::{
-    Shard,
-    fitted_model, run_population, PopulationSetup, SexChoice, SubjectSource,
+    fitted_model, run_population, PopulationSetup, SexChoice, Shard, SubjectSource,
 };
 use serde_json::{json, Value};
 use std::fmt::Write;
@@ -289,9 +288,49 @@ pub async fn hydraulics(State(s): State<Shared>) -> Response {
 /// One value per stride sample of a joint's cylinder.
 type PerSample = fn(&exoforge_study::hydraulic::JointResult) -> Vec<f64>;
 
-/// The Control panel: not served (see the message).
+/// The Control panel: the bundled LIMPACT upper-limb scenario's slow cycloid experiment
+/// through the study's control pipeline (`exoforge_study::control`), its Table V metrics per
+/// joint and the tracked angles.
 pub async fn control() -> Response {
-    Html("<h2>Control</h2><p class=\"muted\">Not in the studio yet: the LIMPACT control example (Table V metrics, Bode plot) has no study-layer call — <code>exoforge control</code> drives <code>core::control</code> itself — and the page makes library calls only. Run <code>exoforge control simulate --report control.html</code> meanwhile.</p>".to_string()).into_response()
+    let r = blocking(move || -> Result<String, String> {
+        let (source, text) = exoforge_study::control::LIMPACT_EXAMPLE;
+        let scenario = exoforge_study::control::scenario_from_text(source, text, false)
+            .map_err(|e| e.to_string())?;
+        let run = exoforge_study::control::simulate_scenario(scenario, source, Some("slow"))
+            .map_err(|e| e.to_string())?;
+        let mut h = format!(
+            "<h2>Control</h2><p>{} — {} (the slow cycloids; <code>exoforge control simulate --config {source}</code> runs both, <code>control bandwidth</code> the Bode plots).</p>",
+            esc(&run.scenario.name),
+            esc(source)
+        );
+        for (experiment, rms) in run.runs.iter().zip(&run.rms_joint_torque_nm) {
+            h += &format!(
+                "<h3>{}</h3><table class=\"data\"><thead><tr><th>joint</th><th>tracking error (rad)</th><th>overshoot (%)</th><th>static error (rad)</th><th>settling time (s)</th><th>coupling error (rad)</th><th>from</th><th>RMS joint torque (N·m)</th></tr></thead><tbody>",
+                esc(&experiment.name)
+            );
+            for (m, t) in experiment.metrics.iter().zip(rms) {
+                let f = |v: Option<f64>| v.filter(|x| x.is_finite()).map_or("—".to_string(), |x| format!("{x:.4}"));
+                h += &format!(
+                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{t:.2}</td></tr>",
+                    esc(&m.joint),
+                    f(Some(m.tracking_error_rad)),
+                    f(Some(m.overshoot_pct)),
+                    f(Some(m.static_error_rad)),
+                    f(m.settling_time_s),
+                    f(m.coupling_error_rad),
+                    esc(m.coupling_from.as_deref().unwrap_or("—"))
+                );
+            }
+            h += "</tbody></table>";
+        }
+        Ok(h)
+    })
+    .await;
+    match r {
+        Ok(Ok(h)) => Html(h).into_response(),
+        Ok(Err(e)) => bad_request(e),
+        Err(r) => r,
+    }
 }
 
 fn num(v: Option<f64>) -> Value {

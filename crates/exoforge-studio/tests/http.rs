@@ -503,3 +503,26 @@ async fn an_uploaded_motion_population_and_hydraulics_are_library_results() {
     assert_eq!(st, StatusCode::UNPROCESSABLE_ENTITY, "{html}");
     assert!(!catalog_keys(&catalog).is_empty());
 }
+
+/// The control panel is the study's control pipeline: the same Table V tracking errors as
+/// `exoforge_study::control::simulate_scenario` on the bundled LIMPACT scenario.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_control_panel_shows_the_libraries_table_v_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let (s, _catalog) = studio(dir.path());
+    let app = router(s);
+    let (st, html) = send(&app, get("/control")).await;
+    assert_eq!(st, StatusCode::OK, "{html}");
+    let (source, text) = exoforge_study::control::LIMPACT_EXAMPLE;
+    let scenario = exoforge_study::control::scenario_from_text(source, text, false).unwrap();
+    let run = exoforge_study::control::simulate_scenario(scenario, source, Some("slow")).unwrap();
+    assert_eq!(run.runs.len(), 1);
+    for m in &run.runs[0].metrics {
+        assert!(
+            html.contains(&format!("{:.4}", m.tracking_error_rad)),
+            "{}: {html}",
+            m.joint
+        );
+    }
+    assert!(html.contains("tracking error (rad)"));
+}

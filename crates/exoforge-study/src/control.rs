@@ -28,6 +28,21 @@ pub fn load_scenario(path: &Path, force: bool) -> Result<Scenario, StudyError> {
         .map_err(|e| StudyError::input(format!("{}: {e}", path.display())))
 }
 
+/// The bundled LIMPACT upper-limb scenario (`data/examples/control_limpact_upper_limb.toml`).
+pub const LIMPACT_EXAMPLE: (&str, &str) = (
+    "data/examples/control_limpact_upper_limb.toml",
+    include_str!("../../../data/examples/control_limpact_upper_limb.toml"),
+);
+
+/// A scenario from its text; `source` names it in messages.
+pub fn scenario_from_text(source: &str, text: &str, force: bool) -> Result<Scenario, StudyError> {
+    let config: ControlConfig =
+        toml::from_str(text).map_err(|e| StudyError::input(format!("{source}: {e}")))?;
+    config
+        .build(force)
+        .map_err(|e| StudyError::input(format!("{source}: {e}")))
+}
+
 /// RMS of the torque on each actuated joint (N·m) over a run.
 pub fn rms_joint_torque(run: &ExperimentRun) -> Vec<f64> {
     (0..run.log.data.len())
@@ -59,6 +74,15 @@ pub fn simulate(
     force: bool,
 ) -> Result<ControlRun, StudyError> {
     let scenario = load_scenario(path, force)?;
+    simulate_scenario(scenario, &path.display().to_string(), experiment)
+}
+
+/// Runs the experiment named `experiment` of `scenario` (from `source`), or all of them.
+pub fn simulate_scenario(
+    scenario: Scenario,
+    source: &str,
+    experiment: Option<&str>,
+) -> Result<ControlRun, StudyError> {
     let indices: Vec<usize> = match experiment {
         Some(name) => vec![scenario
             .experiments
@@ -79,8 +103,7 @@ pub fn simulate(
     };
     if indices.is_empty() {
         return Err(StudyError::input(format!(
-            "{}: no [[experiment]] to simulate",
-            path.display()
+            "{source}: no [[experiment]] to simulate"
         )));
     }
     let runs: Vec<ExperimentRun> = indices
