@@ -582,9 +582,10 @@ fn statistics_report(part: &PopulationPart, target: f64) -> Report {
             "percentiles exact: linear interpolation between order statistics (type 7)".to_string()
         }
         PercentileAccuracy::Sketch { relative_accuracy } => format!(
-            "percentiles from a DDSketch (mergeable quantile sketch) of relative accuracy {relative_accuracy}: each within {} % of the exact type-7 percentile (exact up to {} values per group in one run)",
+            "percentiles from a DDSketch (mergeable quantile sketch) of relative accuracy {relative_accuracy}: each within {} % of the exact type-7 percentile (exact up to {} values per group in one run, and in a merge of shards of at most {} values per group each)",
             100.0 * relative_accuracy,
-            exoforge_study::core::population::stats::EXACT_CAP
+            exoforge_study::core::population::stats::EXACT_CAP,
+            exoforge_study::core::population::stats::FILE_EXACT_CAP
         ),
     });
     let by_similarity = part.stats.by_similarity;

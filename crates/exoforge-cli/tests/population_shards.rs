@@ -56,10 +56,9 @@ fn merged_shards_give_the_statistics_of_one_run() {
     let (code, out, err) = run(&args);
     assert_eq!(code, 0, "{err}");
     let merged: Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(
-        merged["metadata"]["percentile_accuracy"],
-        serde_json::json!({"method": "sketch", "relative_accuracy": 0.001})
-    );
+    // Shards of ≤ 10 000 values per group carry them: the merge's percentiles are exact, as in
+    // the one run (larger shards: the sketch, below).
+    assert_eq!(merged["metadata"]["percentile_accuracy"]["method"], "exact");
     assert_eq!(whole["metadata"]["percentile_accuracy"]["method"], "exact");
     let (a, b) = (
         &whole["metadata"]["statistics"],
@@ -78,7 +77,7 @@ fn merged_shards_give_the_statistics_of_one_run() {
             for p in ["P5", "P50", "P95", "covering P95"] {
                 let (u, v) = (get(a, p), get(b, p));
                 assert!(
-                    (u - v).abs() <= 1e-3 * u.abs(),
+                    (u - v).abs() <= 1e-12 * u.abs(),
                     "{group} {metric} {p}: {u} vs {v}"
                 );
             }
@@ -103,13 +102,18 @@ fn merged_shards_give_the_statistics_of_one_run() {
         ca["scale_for_target"].as_f64().unwrap(),
         cb["scale_for_target"].as_f64().unwrap(),
     );
-    assert!((sa / sb - 1.0).abs() <= 1e-3);
+    assert!((sa / sb - 1.0).abs() <= 1e-12);
     assert!(merged["notes"]
         .as_array()
         .unwrap()
         .iter()
-        .any(|n| n.as_str().unwrap().contains("DDSketch")));
-    // The table form works too and states the bound.
+        .any(|n| n.as_str().unwrap().contains("percentiles exact")));
+    // Parts without their values (a shard over 10 000 per group): the sketch, its bound stated.
+    for f in &files {
+        let mut v: Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+        strip_values(&mut v);
+        std::fs::write(f, v.to_string()).unwrap();
+    }
     let mut args = vec!["population", "merge"];
     args.extend(files.iter().map(String::as_str));
     let (code, out, err) = run(&args);
@@ -181,4 +185,18 @@ fn bad_merges_exit_2_naming_the_file() {
     let (code, _, err) = run(&["population", "--sample", "30", "--shard", "1/3"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--part"), "{err}");
+}
+
+/// Removes every accumulator's exact values from a part file's JSON.
+fn strip_values(v: &mut Value) {
+    match v {
+        Value::Object(m) => {
+            if m.contains_key("sketch") {
+                m.remove("values");
+            }
+            m.values_mut().for_each(strip_values);
+        }
+        Value::Array(a) => a.iter_mut().for_each(strip_values),
+        _ => {}
+    }
 }

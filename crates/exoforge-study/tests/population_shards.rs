@@ -71,12 +71,28 @@ fn three_shards_merged_equal_one_run() {
     assert_eq!(merged.fingerprint, whole.fingerprint);
     let (a, b) = (whole.summary(&PS, 0.95), merged.summary(&PS, 0.95));
     assert_eq!(a.percentile_accuracy, PercentileAccuracy::Exact);
+    // Shards of ≤ FILE_EXACT_CAP values per group carry them: the merge is exact as the run.
+    assert_eq!(b.percentile_accuracy, PercentileAccuracy::Exact);
+    for (x, y) in a.all.iter().zip(&b.all) {
+        assert_eq!(x.percentiles, y.percentiles);
+    }
+    // Shards too large to carry their values: percentiles from the sketch, within its bound.
+    let big: Vec<PopulationPart> = shards(&setup, &source, cap, 1)
+        .iter()
+        .map(|p| PopulationPart::from_json(&p.to_json()).unwrap())
+        .collect();
+    let sketched = merge(&big).unwrap().summary(&PS, 0.95);
     assert_eq!(
-        b.percentile_accuracy,
+        sketched.percentile_accuracy,
         PercentileAccuracy::Sketch {
             relative_accuracy: RELATIVE_ACCURACY
         }
     );
+    for (x, y) in a.all.iter().zip(&sketched.all) {
+        for (u, v) in x.percentiles.iter().zip(&y.percentiles) {
+            assert!((u - v).abs() <= RELATIVE_ACCURACY * u.abs(), "{u} {v}");
+        }
+    }
     assert_eq!(a.subjects, 20_000);
     assert_eq!(a.groups.keys().collect::<Vec<_>>(), ["female", "male"]);
     let blocks = a
@@ -303,14 +319,28 @@ fn merged_accumulators_equal_one_accumulator() {
             a
         })
         .collect();
-    // Merged backwards, after a trip through JSON (exact values are not written).
+    // Merged backwards, after a trip through JSON: chunks of 7 001 ≤ FILE_EXACT_CAP carry their
+    // values, so the merge is exact; without them (a dropped field) the sketch answers.
     parts.reverse();
     let mut merged = Accumulator::new();
+    let mut sketched = Accumulator::new();
     for p in &parts {
-        let back: Accumulator = serde_json::from_str(&serde_json::to_string(p).unwrap()).unwrap();
-        assert!(!back.is_exact());
+        let text = serde_json::to_string(p).unwrap();
+        let back: Accumulator = serde_json::from_str(&text).unwrap();
+        assert!(back.is_exact());
         merged.merge(&back).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v.as_object_mut().unwrap().remove("values");
+        let bare: Accumulator = serde_json::from_value(v).unwrap();
+        assert!(!bare.is_exact());
+        sketched.merge(&bare).unwrap();
     }
+    assert!(merged.is_exact());
+    assert_eq!(
+        merged.summary(&[0.05, 0.5, 0.95]).percentiles,
+        whole.summary(&[0.05, 0.5, 0.95]).percentiles
+    );
+    let merged = sketched;
     let ps = [0.0, 0.05, 0.5, 0.95, 1.0];
     let (w, m) = (whole.summary(&ps), merged.summary(&ps));
     assert_eq!(w.n, m.n);

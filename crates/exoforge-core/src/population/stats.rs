@@ -6,9 +6,10 @@
 //! and merged by the parallel formula of Chan, Golub, LeVeque (1979),
 //! M2 = M2ₐ + M2ᵦ + δ²·nₐnᵦ/n with δ = x̄ᵦ − x̄ₐ, for the SD; a [`DdSketch`] of relative
 //! accuracy [`RELATIVE_ACCURACY`] for percentiles; and all values up to [`EXACT_CAP`] for exact
-//! percentiles (linear interpolation between order statistics, "type 7" of R/NumPy). The exact
-//! values are not serialized: statistics read back from a file (a shard's part) give
-//! percentiles from the sketch, within its bound.
+//! percentiles (linear interpolation between order statistics, "type 7" of R/NumPy). A file (a
+//! shard's part) carries the exact values up to [`FILE_EXACT_CAP`] per accumulator, so merging
+//! small shards keeps the percentiles exact as in one run; statistics read back without them
+//! give percentiles from the sketch, within its bound.
 //!
 //! [`PopulationStats`] holds one [`GroupStats`] per group, one over everyone, and the coverage
 //! count; every piece merges ([`PopulationStats::merge`]).
@@ -19,8 +20,12 @@ use super::{metrics, SubjectResult, METRIC_NAMES};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// Values kept for exact percentiles (per accumulator, in a run; never in a file).
+/// Values kept for exact percentiles (per accumulator, in a run).
 pub const EXACT_CAP: usize = 200_000;
+/// Values a part file carries for exact percentiles (per accumulator): merging shards of at most
+/// this many values each (and together at most [`EXACT_CAP`]) keeps the percentiles exact, as
+/// in one run; larger shards carry the sketch only.
+pub const FILE_EXACT_CAP: usize = 10_000;
 /// Relative accuracy α of the percentile sketch: a percentile from the sketch is within
 /// α·|P| of the exact one (values of one sign; [`super::sketch`]).
 pub const RELATIVE_ACCURACY: f64 = 1e-3;
@@ -70,7 +75,8 @@ pub struct Accumulator {
     sketch: DdSketch,
 }
 
-/// The serialized form of an [`Accumulator`]: min/max absent when empty; no exact values.
+/// The serialized form of an [`Accumulator`]: min/max absent when empty; the exact values up to
+/// [`FILE_EXACT_CAP`].
 #[derive(Clone, Serialize, Deserialize)]
 struct AccumulatorData {
     n: u64,
@@ -80,6 +86,8 @@ struct AccumulatorData {
     min: Option<f64>,
     max: Option<f64>,
     sketch: DdSketch,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    values: Option<Vec<f64>>,
 }
 
 impl From<Accumulator> for AccumulatorData {
@@ -93,6 +101,7 @@ impl From<Accumulator> for AccumulatorData {
             min: some(a.min),
             max: some(a.max),
             sketch: a.sketch,
+            values: a.exact.filter(|v| v.len() <= FILE_EXACT_CAP),
         }
     }
 }
@@ -123,6 +132,15 @@ impl TryFrom<AccumulatorData> for Accumulator {
         if finite.iter().any(|x| !x.is_finite()) || d.m2 < 0.0 {
             return Err("accumulator: a sum, mean or M2 is not finite (or M2 < 0)".into());
         }
+        if let Some(v) = &d.values {
+            if v.len() as u64 != d.n || v.iter().any(|x| !(min..=max).contains(x)) {
+                return Err(format!(
+                    "accumulator of {} values carries {} exact values, or one outside its min/max",
+                    d.n,
+                    v.len()
+                ));
+            }
+        }
         Ok(Accumulator {
             n: d.n,
             sum: d.sum,
@@ -130,7 +148,7 @@ impl TryFrom<AccumulatorData> for Accumulator {
             m2: d.m2,
             min,
             max,
-            exact: None,
+            exact: d.values,
             sketch: d.sketch,
         })
     }
