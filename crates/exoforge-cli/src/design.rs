@@ -15,10 +15,10 @@ use clap::{Args, ValueEnum};
 use exoforge_study::catalog::CatalogChoice;
 use exoforge_study::catalog_db::DataPolicy;
 use exoforge_study::core::sizing::{
-    Candidate, CheckId, CheckStatus, Evaluation, LoopStatus, RankBy, Requirements,
-    RotorInertiaPolicy,
+    Candidate, CheckId, CheckStatus, LoopStatus, RankBy, RotorInertiaPolicy,
 };
 use exoforge_study::design::compare::Comparison;
+use exoforge_study::design::json::{self as design_json, checks_json};
 use exoforge_study::design::sensitivity::Sensitivity;
 use exoforge_study::design::summary::{
     failing as summary_failing, FailingCheck, PractitionerSummary,
@@ -106,48 +106,6 @@ pub enum Actuation {
     Electric,
     /// Hydraulic cylinders (exoforge hydraulic's evaluation).
     Hydraulic,
-}
-
-fn num(v: Option<f64>) -> Value {
-    v.filter(|x| x.is_finite())
-        .map_or(Value::Null, |x| json!(x))
-}
-
-pub fn checks_json(e: &Evaluation) -> Value {
-    Value::Array(
-        e.checks
-            .iter()
-            .map(|c| {
-                json!({
-                    "name": c.name,
-                    "value": num(c.value),
-                    "limit": num(c.limit),
-                    "margin": num(c.margin),
-                    "unit": c.unit,
-                    "status": serde_json::to_value(c.status).unwrap_or(Value::Null),
-                    "missing": c.missing,
-                    "note": c.note,
-                })
-            })
-            .collect(),
-    )
-}
-
-fn requirements_json(r: &Requirements) -> Value {
-    json!({
-        "peak_torque_Nm": r.peak_torque_nm,
-        "rms_torque_Nm": r.rms_torque_nm,
-        "cube_mean_torque_Nm": r.cube_mean_torque_nm,
-        "peak_speed_radps": r.peak_speed_radps,
-        "mean_speed_radps": r.mean_speed_radps,
-        "peak_power_W": r.peak_power_w,
-        "mean_abs_power_W": r.mean_abs_power_w,
-        "mean_power_W": r.mean_power_w,
-        "positive_work_J": r.positive_work_j,
-        "negative_work_J": r.negative_work_j,
-        "hold_torque_Nm": r.hold_torque_nm,
-        "cycle_duration_s": r.cycle_duration_s,
-    })
 }
 
 fn status_name(s: CheckStatus) -> &'static str {
@@ -568,11 +526,7 @@ fn summary(d: &DesignRun) -> Report {
         r.note(n);
     }
     r.note(format!("run time {:.3} s", d.elapsed_s));
-    r.metadata = metadata(d, &finals);
-    r.metadata.insert(
-        "practitioner_summary".into(),
-        serde_json::to_value(&practitioner).unwrap_or(Value::Null),
-    );
+    r.metadata = design_json::metadata(d);
     r
 }
 
@@ -812,91 +766,6 @@ fn practitioner_notes(s: &PractitionerSummary) -> Vec<String> {
     }
     out.extend(s.notes.iter().map(|n| format!("summary {n}")));
     out
-}
-
-fn metadata(d: &DesignRun, finals: &[Option<Evaluation>]) -> serde_json::Map<String, Value> {
-    let out = &d.outcome;
-    let mut m = serde_json::Map::new();
-    m.insert(
-        "settings".into(),
-        serde_json::to_value(&d.settings).unwrap_or(Value::Null),
-    );
-    m.insert("catalog".into(), json!(d.parts.source));
-    m.insert(
-        "mass_feedback".into(),
-        json!({
-            "status": serde_json::to_value(out.status).unwrap_or(Value::Null),
-            "iterations": out.iterations.len(),
-            "verified": out.verified,
-            "verified_in_iteration": out.verified_in,
-            "history": out.iterations.iter().enumerate().map(|(i, it)| json!({
-                "iteration": i,
-                "carried": it.carried.iter().map(|c| c.map(|c| d.parts.candidate_name(&c))).collect::<Vec<_>>(),
-                "chosen": it.chosen.iter().map(|c| c.map(|c| d.parts.candidate_name(&c))).collect::<Vec<_>>(),
-                "peak_torque_Nm": it.profiles.iter().map(|p| p.requirements().peak_torque_nm).collect::<Vec<_>>(),
-            })).collect::<Vec<_>>(),
-        }),
-    );
-    let joints: Vec<Value> = d
-        .model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(k, j)| {
-            let sel = &out.iterations[out.verified_in].selections[k];
-            let p = &d.with_design[k];
-            let cand = |c: &Candidate| {
-                json!({
-                    "name": d.parts.candidate_name(c),
-                    "motor": d.parts.motor_specs[c.motor].key,
-                    "gearbox": c.gearbox.map(|g| d.parts.gearbox_specs[g].key.clone()),
-                    "ratio": c.ratio,
-                    "mass_kg": num(c.mass_kg),
-                    "price": num(c.price),
-                    "min_margin": num(Some(c.min_margin)),
-                })
-            };
-            json!({
-                "joint": j.name,
-                "assistance_fraction": j.assistance_fraction,
-                "safety_factor": j.safety_factor,
-                "requirements": requirements_json(&p.requirements()),
-                "requirements_without_actuators": requirements_json(&d.without_actuators[k].requirements()),
-                "requirements_without_exoskeleton": requirements_json(&d.bare[k].requirements()),
-                "chosen": out.design[k].map(|c| {
-                    let mut v = cand(&c);
-                    if let Some(e) = finals[k] {
-                        v["checks"] = checks_json(&e);
-                        v["reflected_inertia_kgm2"] = num(e.reflected_inertia_kgm2);
-                        v["rms_motor_torque_Nm"] = json!(e.rms_motor_torque_nm);
-                        v["peak_motor_torque_Nm"] = json!(e.peak_motor_torque_nm);
-                        v["peak_motor_speed_radps"] = json!(e.peak_motor_speed_radps);
-                    }
-                    v
-                }),
-                "candidates": sel.candidates.len(),
-                "passed": sel.passed(),
-                "rejected_by": CheckId::ALL.iter().zip(sel.rejected_counts)
-                    .map(|(id, n)| (id.name().to_string(), json!(n))).collect::<serde_json::Map<_, _>>(),
-                "top": sel.top(d.options.top_k).map(cand).collect::<Vec<_>>(),
-                "pareto_front": sel.pareto().iter().map(|&i| cand(&sel.candidates[i])).collect::<Vec<_>>(),
-                "ratio_study": d.ratio_studies[k].iter().map(|st| json!({
-                    "motor": st.motor,
-                    "band": st.band.map(|(a, b)| json!([a, b])),
-                    "contiguous": st.contiguous,
-                    "optimum_ratio": st.optimum_ratio,
-                    "optimum_rms_torque_Nm": st.optimum_rms_torque_nm,
-                    "optimum_passes": st.optimum_passes,
-                    "limiting_below": st.limiting_below,
-                    "limiting_above": st.limiting_above,
-                    "catalog_gearboxes_in_band": d.parts.gearbox_specs.iter().filter(|g| st.contains(g.ratio)).count(),
-                })).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    m.insert("joints".into(), Value::Array(joints));
-    m.insert("run_time_s".into(), json!(d.elapsed_s));
-    m
 }
 
 /// `--explain PART`.

@@ -17,7 +17,7 @@ use exoforge_study::hydraulic::LegInputs;
 use exoforge_study::population::{
     fitted_model, run_population, PopulationSetup, SexChoice, Shard, SubjectSource,
 };
-use serde_json::{json, Value};
+use serde_json::{json, Map, Value};
 use std::fmt::Write;
 
 /// The background population run.
@@ -333,48 +333,18 @@ pub async fn control() -> Response {
     }
 }
 
-fn num(v: Option<f64>) -> Value {
-    v.filter(|x| x.is_finite())
-        .map_or(Value::Null, |x| json!(x))
-}
-
-/// The design's results as JSON: per joint the requirements and the chosen drive with every
-/// check (the typed result's fields).
+/// The design's results as JSON: the study's one design layout
+/// (`exoforge_study::design::json::metadata`, as `exoforge design --format json`), with the
+/// exoskeleton and motion named.
 pub fn design_json(d: &DesignRun) -> Value {
-    let finals = d.final_evaluations();
-    let joints: Vec<Value> = d
-        .model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(k, j)| {
-            let c = d.outcome.design[k];
-            json!({
-                "joint": j.name,
-                "assistance_fraction": j.assistance_fraction,
-                "safety_factor": j.safety_factor,
-                "requirements": d.with_design[k].requirements(),
-                "chosen": c.map(|c| json!({
-                    "name": d.candidate_name(&c),
-                    "motor": d.parts.motor_specs[c.motor].key,
-                    "gearbox": c.gearbox.map(|g| d.parts.gearbox_specs[g].key.clone()),
-                    "ratio": c.ratio,
-                    "mass_kg": num(c.mass_kg),
-                    "price": num(c.price),
-                    "min_margin": num(Some(c.min_margin)),
-                    "checks": finals[k].map(|e| serde_json::to_value(e.checks).unwrap_or_default()),
-                })),
-            })
-        })
-        .collect();
-    json!({
-        "exoskeleton": d.model.exo_name,
-        "motion": d.model.prepared.motion.motion().name,
-        "catalog": d.parts.source,
-        "settings": d.settings,
-        "mass_feedback": {"status": d.outcome.status, "iterations": d.outcome.iterations.len(), "verified": d.outcome.verified},
-        "joints": joints,
-    })
+    let mut m = Map::new();
+    m.insert("exoskeleton".into(), json!(d.model.exo_name));
+    m.insert(
+        "motion".into(),
+        json!(d.model.prepared.motion.motion().name),
+    );
+    m.extend(exoforge_study::design::json::metadata(d));
+    Value::Object(m)
 }
 
 /// One CSV row per design joint (units in the column names).
