@@ -20,6 +20,7 @@ use exoforge_study::core::population::{
     metrics, Scratch, Subject, SubjectResult, JOINTS, METRIC_NAMES,
 };
 use exoforge_study::io::population_data::read_subjects;
+use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
     fitted_model, merge_files, run_population, PercentileAccuracy, PopulationPart, PopulationSetup,
     RowWriter, SexChoice, Shard, SubjectSource, BATCH,
@@ -160,8 +161,6 @@ pub struct MergeArgs {
     #[arg(long)]
     pub report: Option<PathBuf>,
 }
-
-const PERCENTILES: [f64; 5] = [0.05, 0.25, 0.5, 0.75, 0.95];
 
 fn setup(args: &PopulationArgs) -> Result<PopulationSetup, CliError> {
     let study = Study {
@@ -611,44 +610,14 @@ fn statistics_report(part: &PopulationPart, target: f64) -> Report {
             cr.scale_for_target,
             100.0 * cr.target_share
         ));
-        let failures: serde_json::Map<String, Value> = JOINTS
-            .iter()
-            .enumerate()
-            .flat_map(|(j, name)| {
-                CHECKS
-                    .iter()
-                    .enumerate()
-                    .map(move |(k, check)| (format!("{name}_{check}"), json!(cr.failures[j][k])))
-            })
-            .collect();
-        let limits = part
-            .stats
-            .coverage
-            .as_ref()
-            .map(|c| c.capability.limits)
-            .unwrap_or([[f64::INFINITY; 4]; 3]);
-        report.metadata.insert(
-            "coverage".into(),
-            json!({
-                "n": cr.n,
-                "covered": cr.covered,
-                "share": cr.share,
-                "ci95": [cr.ci95_low, cr.ci95_high],
-                "binding_check": cr.binding_check,
-                "failures": failures,
-                "target_share": cr.target_share,
-                "scale_for_target": cr.scale_for_target,
-                "limits": limits.iter().map(|l| l.map(|x| if x.is_finite() { json!(x) } else { Value::Null })).collect::<Vec<_>>(),
-            }),
-        );
+    }
+    if let Some(c) = coverage_json(part, &summary) {
+        report.metadata.insert("coverage".into(), c);
     }
     report
         .metadata
         .insert("subjects".into(), json!(summary.subjects));
-    report.metadata.insert(
-        "shard".into(),
-        json!({"index": part.shard.index, "count": part.shard.count, "start": part.subjects.start, "end": part.subjects.end, "total": part.subjects.total}),
-    );
+    report.metadata.insert("shard".into(), shard_json(part));
     report
 }
 

@@ -12,6 +12,7 @@ use exoforge_study::core::population::coverage::{Capability, CHECKS};
 use exoforge_study::core::population::sample::Sampling;
 use exoforge_study::core::population::{Scratch, Subject, JOINTS, METRIC_NAMES};
 use exoforge_study::io::population_data::read_subjects;
+use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
     fitted_model, merge, run_population, PopulationPart, PopulationSetup, SexChoice, Shard,
     SubjectSource,
@@ -21,9 +22,6 @@ use pyo3::prelude::*;
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-
-/// The CLI's percentiles of every statistics block.
-const PERCENTILES: [f64; 5] = [0.05, 0.25, 0.5, 0.75, 0.95];
 
 /// The CLI's statistics of a part: per group (and `all`), per statistic (N, mean, SD, min, max,
 /// P5…P95, covering P…, paper rule max + SD), per metric; and its percentile accuracy, coverage,
@@ -77,44 +75,11 @@ fn summary_json(part: &PopulationPart, target: f64) -> Value {
         "percentile_accuracy".into(),
         serde_json::to_value(summary.percentile_accuracy).unwrap_or(Value::Null),
     );
-    if let Some(cr) = &summary.coverage {
-        let failures: Map<String, Value> = JOINTS
-            .iter()
-            .enumerate()
-            .flat_map(|(j, name)| {
-                CHECKS
-                    .iter()
-                    .enumerate()
-                    .map(move |(k, check)| (format!("{name}_{check}"), json!(cr.failures[j][k])))
-            })
-            .collect();
-        let limits = part
-            .stats
-            .coverage
-            .as_ref()
-            .map(|c| c.capability.limits)
-            .unwrap_or([[f64::INFINITY; 4]; 3]);
-        metadata.insert(
-            "coverage".into(),
-            json!({
-                "n": cr.n,
-                "covered": cr.covered,
-                "share": cr.share,
-                "ci95": [cr.ci95_low, cr.ci95_high],
-                "binding_check": cr.binding_check,
-                "failures": failures,
-                "target_share": cr.target_share,
-                "scale_for_target": cr.scale_for_target,
-                "limits": limits.iter().map(|l| l.map(|x| if x.is_finite() { json!(x) } else { Value::Null })).collect::<Vec<_>>(),
-            }),
-        );
+    if let Some(c) = coverage_json(part, &summary) {
+        metadata.insert("coverage".into(), c);
     }
     metadata.insert("subjects".into(), json!(summary.subjects));
-    metadata.insert(
-        "shard".into(),
-        json!({"index": part.shard.index, "count": part.shard.count, "start": part.subjects.start,
-               "end": part.subjects.end, "total": part.subjects.total}),
-    );
+    metadata.insert("shard".into(), shard_json(part));
     json!({"notes": part.notes, "metadata": metadata})
 }
 

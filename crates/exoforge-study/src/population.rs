@@ -41,6 +41,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
+pub mod json;
 mod part;
 pub use part::{
     fingerprint, merge, merge_files, MergeError, PercentileAccuracy, PopulationPart,
