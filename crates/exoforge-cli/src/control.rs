@@ -15,7 +15,7 @@ use exoforge_study::core::control::config::{ControlConfig, ExperimentRun, Scenar
 use exoforge_study::core::control::fit::{
     bandwidths as fit_bandwidths, fit as fit_plant, PlantParameters,
 };
-use exoforge_study::core::control::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
+use exoforge_study::core::control::ident::{BandwidthResult, PrbsSettings};
 use exoforge_study::core::control::metrics::{GravityResidual, JointMetrics};
 use exoforge_study::core::control::sim::CHANNELS;
 use exoforge_study::core::control::ControlError;
@@ -103,10 +103,6 @@ pub fn run(args: &ControlArgs) -> Result<Report, CliError> {
         ControlCommand::Bandwidth(a) => bandwidth(a),
         ControlCommand::Fit(a) => fit(a),
     }
-}
-
-fn input(e: ControlError) -> CliError {
-    CliError::input(e.to_string())
 }
 
 fn read_config(path: &Path) -> Result<ControlConfig, CliError> {
@@ -521,57 +517,18 @@ const PAPER_TABLE_III: [(f64, f64, f64); 5] = [
 ];
 
 fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
-    let scenario = load(&args.config, args.force)?;
+    let exoforge_study::control::BandwidthRun {
+        scenario,
+        joint,
+        plan,
+        results,
+    } = exoforge_study::control::bandwidth(
+        load(&args.config, args.force)?,
+        &args.config.display().to_string(),
+        args.joint.as_deref(),
+        args.amplitudes_nm.clone(),
+    )?;
     let sim = &scenario.simulator;
-    let plan = scenario.bandwidth.clone();
-    let joint = match (&args.joint, &plan) {
-        (Some(name), _) => sim.joint_index(name).ok_or_else(|| {
-            CliError::input(format!(
-                "--joint {name}: unknown actuated joint; the file has: {}",
-                sim.joints()
-                    .iter()
-                    .map(|j| j.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ))
-        })?,
-        (None, Some(p)) => p.joint,
-        (None, None) => {
-            return Err(CliError::input(format!(
-                "{}: no [bandwidth] table; give --joint",
-                args.config.display()
-            )))
-        }
-    };
-    let Some(plan) = plan else {
-        return Err(CliError::input(format!(
-            "{}: no [bandwidth] table (PRBS order, periods, amplitudes)",
-            args.config.display()
-        )));
-    };
-    let amplitudes = args
-        .amplitudes_nm
-        .clone()
-        .unwrap_or_else(|| plan.amplitudes_nm.clone());
-    if amplitudes.is_empty() {
-        return Err(CliError::input(
-            "--amplitudes-Nm: give at least one amplitude (N·m)",
-        ));
-    }
-    for a in &amplitudes {
-        if !(a.is_finite() && *a > 0.0) {
-            return Err(CliError::input(format!(
-                "--amplitudes-Nm {a}; allowed: positive amplitudes (N·m)"
-            )));
-        }
-    }
-    let mut results = Vec::new();
-    for &a in &amplitudes {
-        let mut bench = scenario.torque_bench(joint, plan.noise_nm).map_err(input)?;
-        let response = prbs_experiment(&mut bench, a, &plan.settings)
-            .map_err(|e| CliError::input(e.to_string()))?;
-        results.push(BandwidthResult::from_response(a, response));
-    }
     let name = &sim.joints()[joint].name;
     let mut report = if args.response {
         let mut r = Report::new(
@@ -668,7 +625,7 @@ fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
     Ok(report)
 }
 
-// ---- HTML reports with SVG plots (plotters).
+// ---- HTML reports with SVG plots (the exoforge-present kit).
 
 mod plot {
     use crate::error::CliError;

@@ -554,9 +554,9 @@ fn compare_report(d: &DesignRun, comparisons: &[Comparison]) -> Report {
         columns,
     );
     r.note("each compared design carries its own mass on the model (one pass: a fixed design's mass does not depend on the demand); every check against that demand");
+    let finals = d.final_evaluations();
     for (k, j) in d.model.joints.iter().enumerate() {
         let req = d.with_design[k].requirements();
-        let finals = d.final_evaluations();
         let chosen_failing = finals[k].map(|e| summary_failing(&e)).unwrap_or_default();
         r.push(vec![
             j.name.clone().into(),

@@ -16,9 +16,7 @@ use exoforge_study::core::gait::phases::DynamicsMode;
 use exoforge_study::core::population::coverage::{Capability, CHECKS};
 use exoforge_study::core::population::sample::Sampling;
 use exoforge_study::core::population::stats::{Accumulator, GroupStats, Summary};
-use exoforge_study::core::population::{
-    metrics, Scratch, Subject, SubjectResult, JOINTS, METRIC_NAMES,
-};
+use exoforge_study::core::population::{metrics, SubjectResult, JOINTS, METRIC_NAMES};
 use exoforge_study::io::population_data::read_subjects;
 use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
@@ -283,11 +281,9 @@ fn capability(
                 })
             };
             let sex = parse_sex(sex)?;
-            let subject = Subject::new(0, sex, num(h)?, num(m)?);
-            let r = setup
-                .evaluate(&subject, &mut Scratch::default())
-                .map_err(|e| CliError::input(format!("--actuators-for: {e}")))?;
-            Capability::from_demands(&r.joints, 1.0)
+            setup
+                .capability_for(sex, num(h)?, num(m)?)
+                .map_err(|e| CliError::input(format!("--actuators-for: {e}")))?
         }
         (Some(path), None) => {
             let text = exoforge_study::io::input::read_text(path)

@@ -10,7 +10,7 @@ use crate::{detached, input_err, py_err, to_json};
 use exoforge_study::core::anthropometry::{BspModel, Sex};
 use exoforge_study::core::population::coverage::{Capability, CHECKS};
 use exoforge_study::core::population::sample::Sampling;
-use exoforge_study::core::population::{Scratch, Subject, JOINTS, METRIC_NAMES};
+use exoforge_study::core::population::{JOINTS, METRIC_NAMES};
 use exoforge_study::io::population_data::read_subjects;
 use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
@@ -254,12 +254,11 @@ pub fn population(
                 ))
             }
             (Some(c), None) => Some(c),
-            (None, Some((sex, h, m))) => {
-                let r = setup
-                    .evaluate(&Subject::new(0, sex, h, m), &mut Scratch::default())
-                    .map_err(|e| e.context("--actuators-for"))?;
-                Some(Capability::from_demands(&r.joints, 1.0))
-            }
+            (None, Some((sex, h, m))) => Some(
+                setup
+                    .capability_for(sex, h, m)
+                    .map_err(|e| e.context("--actuators-for"))?,
+            ),
         };
         if let Some(c) = &cap {
             c.validate().map_err(StudyError::input)?;

@@ -8,10 +8,10 @@ use axum::response::{Html, IntoResponse, Response};
 use exoforge_present::escape as esc;
 use exoforge_present::plot::{self, Series, COLORS};
 use exoforge_study::core::anthropometry::{BspModel, Sex};
-use exoforge_study::core::population::coverage::{Capability, CoverageReport};
+use exoforge_study::core::population::coverage::CoverageReport;
 use exoforge_study::core::population::sample::Sampling;
 use exoforge_study::core::population::stats::GroupStats;
-use exoforge_study::core::population::{Scratch, Subject, METRIC_NAMES};
+use exoforge_study::core::population::METRIC_NAMES;
 use exoforge_study::design::{study_from_file, DesignRun};
 use exoforge_study::hydraulic::LegInputs;
 use exoforge_study::population::{
@@ -109,10 +109,9 @@ pub async fn population_start(State(s): State<Shared>, m: Multipart) -> Response
             let study = study_from_file(&cfg, None).map_err(|e| e.to_string())?;
             let setup =
                 PopulationSetup::new(&study, BspModel::DeLeva1996).map_err(|e| e.to_string())?;
-            let reference = setup
-                .evaluate(&Subject::new(0, sex, h, mass), &mut Scratch::default())
+            let capability = setup
+                .capability_for(sex, h, mass)
                 .map_err(|e| format!("actuators sized for: {e}"))?;
-            let capability = Capability::from_demands(&reference.joints, 1.0);
             capability.validate()?;
             let (model, mut notes) = fitted_model(SexChoice::Both, false, 0.5, Sampling::LogNormal)
                 .map_err(|e| e.to_string())?;

@@ -4,7 +4,8 @@
 //! has one (the support's relief), and the gravity-compensation residual. docs/control.md.
 
 use crate::error::StudyError;
-use exoforge_core::control::config::{ControlConfig, ExperimentRun, Scenario};
+use exoforge_core::control::config::{BandwidthPlan, ControlConfig, ExperimentRun, Scenario};
+use exoforge_core::control::ident::{prbs_experiment, BandwidthResult};
 use exoforge_core::control::metrics::{gravity_residual, GravityResidual};
 use exoforge_core::control::ControlError;
 use std::path::Path;
@@ -136,5 +137,79 @@ pub fn simulate_scenario(
         rms_joint_torque_nm,
         rms_joint_torque_without_support_nm,
         gravity,
+    })
+}
+
+/// A scenario's torque-loop bandwidth identification (`control bandwidth`).
+#[derive(Clone, Debug)]
+pub struct BandwidthRun {
+    pub scenario: Scenario,
+    /// The actuated joint identified (index into the simulator's joints).
+    pub joint: usize,
+    /// The scenario's `[bandwidth]` plan (PRBS settings, noise).
+    pub plan: BandwidthPlan,
+    /// One PRBS experiment per amplitude, the output fixed.
+    pub results: Vec<BandwidthResult>,
+}
+
+/// Identifies the torque loop of `joint` (default: the scenario's `[bandwidth]` joint) of
+/// `scenario` (from `source`) at `amplitudes_nm` (default: the table's), one PRBS experiment
+/// each (`core::control::ident`).
+pub fn bandwidth(
+    scenario: Scenario,
+    source: &str,
+    joint: Option<&str>,
+    amplitudes_nm: Option<Vec<f64>>,
+) -> Result<BandwidthRun, StudyError> {
+    let sim = &scenario.simulator;
+    let plan = scenario.bandwidth.clone();
+    let joint = match (joint, &plan) {
+        (Some(name), _) => sim.joint_index(name).ok_or_else(|| {
+            StudyError::input(format!(
+                "--joint {name}: unknown actuated joint; the file has: {}",
+                sim.joints()
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })?,
+        (None, Some(p)) => p.joint,
+        (None, None) => {
+            return Err(StudyError::input(format!(
+                "{source}: no [bandwidth] table; give --joint"
+            )))
+        }
+    };
+    let Some(plan) = plan else {
+        return Err(StudyError::input(format!(
+            "{source}: no [bandwidth] table (PRBS order, periods, amplitudes)"
+        )));
+    };
+    let amplitudes = amplitudes_nm.unwrap_or_else(|| plan.amplitudes_nm.clone());
+    if amplitudes.is_empty() {
+        return Err(StudyError::input(
+            "--amplitudes-Nm: give at least one amplitude (N·m)",
+        ));
+    }
+    for a in &amplitudes {
+        if !(a.is_finite() && *a > 0.0) {
+            return Err(StudyError::input(format!(
+                "--amplitudes-Nm {a}; allowed: positive amplitudes (N·m)"
+            )));
+        }
+    }
+    let mut results = Vec::new();
+    for &a in &amplitudes {
+        let mut bench = scenario.torque_bench(joint, plan.noise_nm).map_err(input)?;
+        let response = prbs_experiment(&mut bench, a, &plan.settings)
+            .map_err(|e| StudyError::input(e.to_string()))?;
+        results.push(BandwidthResult::from_response(a, response));
+    }
+    Ok(BandwidthRun {
+        scenario,
+        joint,
+        plan,
+        results,
     })
 }

@@ -150,6 +150,21 @@ impl PopulationSetup {
         }
         .map_err(StudyError::input)
     }
+
+    /// The actuator set sized exactly for one person (`--actuators-for`): their own demands over
+    /// the stride as every limit.
+    pub fn capability_for(
+        &self,
+        sex: Sex,
+        stature_m: f64,
+        mass_kg: f64,
+    ) -> Result<Capability, StudyError> {
+        let r = self.evaluate(
+            &Subject::new(0, sex, stature_m, mass_kg),
+            &mut Scratch::default(),
+        )?;
+        Ok(Capability::from_demands(&r.joints, 1.0))
+    }
 }
 
 /// Which sexes to sample.

@@ -108,6 +108,12 @@ impl DesignRun {
                 variants.push((format!("P50, stride × {r}"), s, m, r));
             }
         }
+        // The chosen drives' masses, the same in every variant.
+        let masses: Vec<Option<f64>> = chosen
+            .iter()
+            .zip(&self.final_evaluations())
+            .map(|(c, e)| c.and(e.and_then(|e| e.mass_kg)))
+            .collect();
         let mut out = Vec::new();
         for (name, stature_m, mass_kg, ratio) in variants {
             let mut study = base.clone();
@@ -121,11 +127,6 @@ impl DesignRun {
                 study.motion.time_scaling = Some(TimeScaling::Ratio(ratio));
             }
             let model = DesignModel::new(study.prepare()?, cfg)?;
-            let masses: Vec<Option<f64>> = chosen
-                .iter()
-                .zip(&self.final_evaluations())
-                .map(|(c, e)| c.and(e.and_then(|e| e.mass_kg)))
-                .collect();
             let exo = model.exo_with(&masses);
             let profiles = model.profiles(&model.torques(Some(&exo))?)?;
             for ((j, p), c) in model.joints.iter().zip(&profiles).zip(&chosen) {
