@@ -343,8 +343,8 @@ fn torques_with_exoskeleton_and_static_mode() {
         swing_hip(&with),
         swing_hip(&without)
     );
-    // Example exoskeleton: frames 2.0 + 1.2 + 0.9 + 0.4, actuators 1.0 + 1.0, payload 5.0 kg.
-    assert!((with["metadata"]["leg_chain_mass_kg"].as_f64().unwrap() - 80.0 - 11.5).abs() < 1e-9);
+    // Example exoskeleton: frames 2.0 + 1.2 + 0.9 + 0.4, actuators 1.0 + 1.0 + 1.0, payload 5.0 kg.
+    assert!((with["metadata"]["leg_chain_mass_kg"].as_f64().unwrap() - 80.0 - 12.5).abs() < 1e-9);
 }
 
 #[test]

@@ -140,14 +140,17 @@ fn every_front_end_gives_the_same_torques() {
                 for j in design["metadata"]["joints"].as_array().unwrap() {
                     let k = JOINTS.iter().position(|n| *n == j["joint"]).unwrap();
                     let req = &j[key];
+                    // The drive's share of the joint torque (the example's ankle: 0.3).
+                    let share = j["assistance_fraction"].as_f64().unwrap()
+                        * j["safety_factor"].as_f64().unwrap();
                     close(
                         req["peak_torque_Nm"].as_f64().unwrap(),
-                        reference[k].0,
+                        share * reference[k].0,
                         &format!("{what}: design {} peak", JOINTS[k]),
                     );
                     close(
                         req["rms_torque_Nm"].as_f64().unwrap(),
-                        reference[k].1,
+                        share * reference[k].1,
                         &format!("{what}: design {} RMS", JOINTS[k]),
                     );
                 }

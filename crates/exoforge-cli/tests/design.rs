@@ -26,7 +26,7 @@ fn default_design_converges_and_its_parts_pass_every_check() {
     assert_eq!(mf["status"]["status"], "converged", "{mf}");
     assert_eq!(mf["verified"], true);
     let joints = v["metadata"]["joints"].as_array().unwrap();
-    assert_eq!(joints.len(), 2, "hip and knee are actuated");
+    assert_eq!(joints.len(), 3, "hip, knee and ankle are actuated");
     for j in joints {
         let chosen = &j["chosen"];
         assert!(chosen.is_object(), "{}: nothing chosen", j["joint"]);
@@ -177,7 +177,7 @@ fn kavalieros2022_side_by_side() {
         path.to_str().unwrap(),
     ]);
     let rows = v["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 2);
+    assert_eq!(rows.len(), 3);
     for r in rows {
         let peak = r["paper_peak_NmN"].as_f64().unwrap();
         let sd = r["paper_sd_NmN"].as_f64().unwrap();
@@ -371,8 +371,13 @@ fn compare_checks_given_designs_beside_the_chosen_one() {
             .map(|f| f["check"].as_str().unwrap())
             .collect();
         // 90 W EC 90 flat through 160:1: the reflected rotor inertia (J·N² ≈ 8.3 kg·m²) dwarfs
-        // the limb's and the motor is too weak for the RMS torque.
-        assert!(failing.contains(&"rotor-inertia"), "{failing:?}");
+        // the limb's (not limited at the ankle: its cable goes slack in swing) and the motor is
+        // too weak for the RMS torque.
+        assert_eq!(
+            failing.contains(&"rotor-inertia"),
+            joint["joint"] != "ankle",
+            "{failing:?}"
+        );
         assert!(failing.contains(&"motor-rms-torque"), "{failing:?}");
     }
     let bad = exoforge(&["design", "--compare", "NO-SUCH-MOTOR+CSG-20-160"]);

@@ -238,6 +238,7 @@ fn demand(case: &Case, carried: &[Option<Candidate>]) -> Result<Vec<JointProfile
                 body: element(m, 0.0, 0.0, 0.0015 * m),
                 mount: Mount::Proximal,
                 reflected_inertia_kgm2: 0.0,
+                role: Default::default(),
             });
         }
     }

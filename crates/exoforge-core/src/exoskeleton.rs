@@ -44,6 +44,31 @@ pub struct Actuator {
     /// Inertia seen at the joint from the drivetrain's moving parts (kg·m²), added to H(q)ᵢᵢ as
     /// joint armature: (J_rotor + J_gear,input)·N² for a motor with a gear ratio N.
     pub reflected_inertia_kgm2: f64,
+    /// What the drive is built to do at its joint (the design's defaults for it).
+    pub role: DriveRole,
+}
+
+/// What a drive is built to do at its joint: the share of the joint torque it supplies and
+/// whether the wearer back-drives it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct DriveRole {
+    /// Share of the joint torque the drive is meant to supply (0–1); `None`: the whole torque
+    /// unless the design says otherwise.
+    pub assistance_fraction: Option<f64>,
+    /// `true` (the default): the transmission is rigid both ways, so the wearer accelerates the
+    /// drive's reflected inertia in every swing and the design limits it (transparency).
+    /// `false`: the transmission cannot push back in swing (a Bowden cable or strap that goes
+    /// slack, a clutch), so that limit does not apply; the motor still accelerates its own rotor.
+    pub backdriven_in_swing: bool,
+}
+
+impl Default for DriveRole {
+    fn default() -> Self {
+        DriveRole {
+            assistance_fraction: None,
+            backdriven_in_swing: true,
+        }
+    }
 }
 
 /// The exoskeleton: frame parts, actuators and a payload.
@@ -304,6 +329,7 @@ mod tests {
                 body: element(2.0, 0.0, 0.0),
                 mount: Mount::Distal,
                 reflected_inertia_kgm2: 0.5,
+                role: DriveRole::default(),
             }],
             payload: Some(element(10.0, 0.3, -0.1)),
         };

@@ -2,7 +2,7 @@
 
 use exoforge_core::sizing::paper::{paper_sufficient, peak_plus_sd};
 use exoforge_core::sizing::{
-    evaluate, mass_feedback, pareto_front, ratio_study, select_joint, Candidate, CheckId,
+    best_joint, evaluate, mass_feedback, pareto_front, ratio_study, select_joint, Candidate, CheckId,
     CheckStatus, GearboxSpec, JointProfile, LifeConvention, LoopStatus, MotorSpec, RankBy,
     RatioStudyOptions, RotorInertiaPolicy, Settings,
 };
@@ -390,6 +390,66 @@ fn ranking_and_pareto_front() {
         candidate(3.0, None, 0.5, 3),
     ];
     assert_eq!(pareto_front(&c, &[0, 1, 2, 3]), vec![0, 1, 3]);
+}
+
+/// The mass loop's pruned search (visit in key order, stop past the best key) returns exactly
+/// the full selection's best, for every ranking, on a catalog with ties in mass and price,
+/// unknown masses and prices, and demands from easy to impossible.
+#[test]
+fn pruned_best_equals_the_full_selections_best() {
+    let mut seed = 12345u64;
+    let mut next = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let motors: Vec<MotorSpec> = (0..40)
+        .map(|i| {
+            let scale = 0.5 + 3.0 * next();
+            MotorSpec {
+                key: format!("M{i}"),
+                // Masses on a 0.1 kg grid (ties), one in ten unknown.
+                mass_kg: (i % 10 != 3).then(|| (1.0 + 10.0 * next()).round() / 10.0),
+                price: (i % 4 != 1).then(|| (10.0 * next()).round()),
+                currency: Some("EUR".into()),
+                continuous_torque_nm: Some(0.2 * scale),
+                stall_torque_nm: Some(2.4 * scale),
+                no_load_speed_radps: Some(240.0 + 200.0 * next()),
+                needs_gearbox: i % 7 != 0,
+                ..motor()
+            }
+        })
+        .collect();
+    let gears: Vec<GearboxSpec> = [50.0, 80.0, 100.0, 120.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &ratio)| GearboxSpec {
+            key: format!("G{k}"),
+            ratio,
+            mass_kg: Some(0.3 + 0.1 * (k % 2) as f64),
+            price: Some(5.0),
+            currency: Some("EUR".into()),
+            ..gearbox()
+        })
+        .collect();
+    let s = settings();
+    let mut passing_seen = 0;
+    for scale in [0.2, 0.6, 1.0, 1.6, 3.0, 50.0] {
+        let base = profile();
+        let p = JointProfile {
+            torque_nm: base.torque_nm.iter().map(|t| t * scale).collect(),
+            ..base
+        };
+        for rank_by in [RankBy::Mass, RankBy::Price, RankBy::Margin] {
+            let full = select_joint(&p, &motors, &gears, &s, rank_by);
+            passing_seen += full.passed();
+            assert_eq!(
+                best_joint(&p, &motors, &gears, &s, rank_by),
+                full.best().copied(),
+                "scale {scale}, {rank_by:?}"
+            );
+        }
+    }
+    assert!(passing_seen > 20, "the cases must include passing candidates: {passing_seen}");
 }
 
 #[test]

@@ -18,6 +18,10 @@
 //! rotor_inertia_kgm2 = 3.06e-4   # with gear_ratio: armature = J_rotor · N²
 //! gear_ratio = 160
 //! # or: reflected_inertia_kgm2 = 7.8
+//! assistance_fraction = 0.3      # the share of the joint torque it supplies (default 1;
+//!                                # the design's [joints.knee] overrides it)
+//! backdriven_in_swing = false    # a cable/strap that goes slack in swing, a clutch (default
+//!                                # true: rigid, the transparency limit applies)
 //!
 //! [payload]                # on the root segment (pelvis / trunk)
 //! mass_kg = 8.0
@@ -25,7 +29,7 @@
 //! normal_m = -0.15         # anterior offset (negative: behind, a backpack)
 //! ```
 
-use exoforge_core::exoskeleton::{Actuator, Exoskeleton, MassElement, Mount};
+use exoforge_core::exoskeleton::{Actuator, DriveRole, Exoskeleton, MassElement, Mount};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -82,6 +86,8 @@ struct ActuatorFile {
     reflected_inertia_kgm2: Option<f64>,
     rotor_inertia_kgm2: Option<f64>,
     gear_ratio: Option<f64>,
+    assistance_fraction: Option<f64>,
+    backdriven_in_swing: Option<bool>,
 }
 
 impl ElementFile {
@@ -127,6 +133,13 @@ pub fn parse_exoskeleton(file: &str, text: &str) -> Result<Exoskeleton, ExoFileE
                 ))
             }
         };
+        if let Some(a) = a.assistance_fraction {
+            if !(a.is_finite() && (0.0..=1.0).contains(&a)) {
+                return Err(value_error(format!(
+                    "assistance_fraction = {a}; allowed: 0 to 1 (the share of the joint torque the drive supplies)"
+                )));
+            }
+        }
         actuators.push(Actuator {
             joint: joint.clone(),
             body: MassElement {
@@ -137,6 +150,10 @@ pub fn parse_exoskeleton(file: &str, text: &str) -> Result<Exoskeleton, ExoFileE
             },
             mount: a.mount,
             reflected_inertia_kgm2: reflected,
+            role: DriveRole {
+                assistance_fraction: a.assistance_fraction,
+                backdriven_in_swing: a.backdriven_in_swing.unwrap_or(true),
+            },
         });
     }
     Ok(Exoskeleton {
@@ -170,6 +187,10 @@ mod tests {
         assert!((knee.reflected_inertia_kgm2 - 3.06e-4 * 160.0 * 160.0).abs() < 1e-9);
         assert_eq!(knee.mount, Mount::Proximal);
         assert!(exo.payload.is_some() && !exo.frames.is_empty());
+        assert_eq!(knee.role, DriveRole::default());
+        let ankle = exo.actuators.iter().find(|a| a.joint == "ankle").unwrap();
+        assert_eq!(ankle.role.assistance_fraction, Some(0.3));
+        assert!(!ankle.role.backdriven_in_swing);
     }
 
     #[test]
@@ -195,6 +216,12 @@ mod tests {
         let e = parse_exoskeleton("e.toml", text).unwrap_err().to_string();
         assert!(
             e.contains("gear_ratio = 0.5") && e.contains("1 to 10000"),
+            "{e}"
+        );
+        let text = "[actuator.ankle]\nmass_kg = 1\nmount = \"proximal\"\nassistance_fraction = 1.5\n";
+        let e = parse_exoskeleton("e.toml", text).unwrap_err().to_string();
+        assert!(
+            e.contains("e.toml") && e.contains("actuator.ankle") && e.contains("assistance_fraction = 1.5") && e.contains("0 to 1"),
             "{e}"
         );
     }

@@ -60,15 +60,18 @@ fn winter_stride_is_heel_contact_to_heel_contact_and_its_work_and_rms_are_the_ha
         .collect();
     for (j, profile) in m.joints.iter().zip(&profiles) {
         let k = j.index;
+        // The drive's share (the example's ankle assists at 0.3).
+        let share = j.assistance_fraction * j.safety_factor;
         let (mut pos, mut neg, mut sq) = (0.0, 0.0, 0.0);
         for i in 0..time.len() {
-            let power = torques.per_sample[i][k] * qd[i][k];
+            let torque = share * torques.per_sample[i][k];
+            let power = torque * qd[i][k];
             if power > 0.0 {
                 pos += w[i] * power;
             } else {
                 neg += w[i] * power;
             }
-            sq += w[i] * torques.per_sample[i][k].powi(2);
+            sq += w[i] * torque.powi(2);
         }
         let rms = (sq / s.duration_s).sqrt();
         let r = profile.requirements();
@@ -205,7 +208,8 @@ fn the_torque_split_adds_up_and_the_drive_part_is_the_reflected_inertia() {
             );
         }
     }
-    assert!((exo.actuators[0].reflected_inertia_kgm2 - 3.06e-4 * 160.0 * 160.0).abs() < 1e-9);
+    let hip = exo.actuators.iter().find(|a| a.joint == "hip").unwrap();
+    assert!((hip.reflected_inertia_kgm2 - 3.06e-4 * 160.0 * 160.0).abs() < 1e-9);
 }
 
 #[test]

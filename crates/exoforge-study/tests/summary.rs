@@ -73,7 +73,7 @@ fn a_heavy_wearer_on_three_joints_gets_a_design_or_the_closest_candidates() {
         exoskeleton: Some(
             concat!(
                 env!("CARGO_MANIFEST_DIR"),
-                "/../../data/examples/exo_hip_knee_ankle.toml"
+                "/../../data/examples/exo_lower_limb.toml"
             )
             .into(),
         ),

@@ -624,6 +624,7 @@ pub fn exoforge_leg(
         },
         mount: options.actuator_mount,
         reflected_inertia_kgm2: 0.0,
+        role: Default::default(),
     };
     let exoskeleton = Exoskeleton {
         name: "kavalieros2022 case: frame spread like body mass, point-mass actuators".into(),

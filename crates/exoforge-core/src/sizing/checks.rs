@@ -587,7 +587,11 @@ pub(crate) fn motor_checks(
             None => Check {
                 value: Some(r),
                 status: CheckStatus::Pass,
-                note: "no limb inertia given: known, not limited",
+                note: if p.backdriven_in_swing {
+                    "no limb inertia given: known, not limited"
+                } else {
+                    "the transmission goes slack in swing (backdriven_in_swing = false): the wearer never back-drives it, so no transparency limit; J·N·q̈ still loads the motor"
+                },
                 ..Check::blank(RotorInertia)
             },
         },
@@ -704,11 +708,7 @@ pub fn evaluate(
         None => (1.0, 1.0, false, 0.0),
     };
     let (side, reflected) = motor_checks(p, motor, n, eta, j_gear, s, &mut checks);
-    let mass = match gearbox {
-        Some(g) => motor.mass_kg.zip(g.mass_kg).map(|(a, b)| a + b),
-        None => motor.mass_kg,
-    }
-    .map(|m| m + s.housing_mass_kg);
+    let mass = combination_mass_kg(motor, gearbox, s);
     checks[Mass as usize] = match mass {
         Some(m) => Check {
             value: Some(m),
@@ -729,13 +729,7 @@ pub fn evaluate(
             }
         }
     }
-    let price = match gearbox {
-        Some(g) => match (motor.price, g.price) {
-            (Some(a), Some(b)) if motor.currency == g.currency => Some(a + b),
-            _ => None,
-        },
-        None => motor.price,
-    };
+    let price = combination_price(motor, gearbox);
     Evaluation {
         checks,
         ratio: n,
@@ -747,6 +741,30 @@ pub fn evaluate(
         rms_motor_torque_nm: side.rms_torque_nm,
         peak_motor_torque_nm: side.peak_torque_nm,
         peak_motor_speed_radps: side.peak_speed_radps,
+    }
+}
+
+/// Mass of a motor with its gearbox (or alone) and the housing (kg); `None` if a part's is unknown.
+pub(crate) fn combination_mass_kg(
+    motor: &MotorSpec,
+    gearbox: Option<&GearboxSpec>,
+    s: &Settings,
+) -> Option<f64> {
+    match gearbox {
+        Some(g) => motor.mass_kg.zip(g.mass_kg).map(|(a, b)| a + b),
+        None => motor.mass_kg,
+    }
+    .map(|m| m + s.housing_mass_kg)
+}
+
+/// Price of a motor with its gearbox (or alone); `None` if unknown or in different currencies.
+pub(crate) fn combination_price(motor: &MotorSpec, gearbox: Option<&GearboxSpec>) -> Option<f64> {
+    match gearbox {
+        Some(g) => match (motor.price, g.price) {
+            (Some(a), Some(b)) if motor.currency == g.currency => Some(a + b),
+            _ => None,
+        },
+        None => motor.price,
     }
 }
 

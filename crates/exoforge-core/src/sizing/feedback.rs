@@ -8,7 +8,7 @@
 
 use super::checks::{GearboxSpec, MotorSpec, Settings};
 use super::profile::JointProfile;
-use super::select::{select_joint, Candidate, JointSelection, RankBy};
+use super::select::{best_joint, select_joint, Candidate, JointSelection, RankBy};
 use serde::Serialize;
 
 /// The choice at one joint: motor and gearbox indices (`None` where nothing passes).
@@ -20,6 +20,8 @@ pub struct Iteration {
     /// The actuators on the model for this pass (per joint; all `None` in iteration 0).
     pub carried: Vec<Choice>,
     pub profiles: Vec<JointProfile>,
+    /// Every combination evaluated and counted, per joint — kept for the iteration that verifies
+    /// the design (`LoopOutcome::verified_in`) only; the others searched for their best alone.
     pub selections: Vec<JointSelection>,
     /// The best candidate per joint.
     pub chosen: Vec<Choice>,
@@ -82,15 +84,14 @@ pub fn mass_feedback<E>(
         if carried.is_empty() {
             carried = vec![None; profiles.len()];
         }
-        let selections: Vec<JointSelection> = profiles
+        let chosen: Vec<Choice> = profiles
             .iter()
-            .map(|p| select_joint(p, motors, gearboxes, settings, rank_by))
+            .map(|p| best_joint(p, motors, gearboxes, settings, rank_by))
             .collect();
-        let chosen: Vec<Choice> = selections.iter().map(|s| s.best().copied()).collect();
         iterations.push(Iteration {
             carried: carried.clone(),
             profiles,
-            selections,
+            selections: Vec::new(),
             chosen: chosen.clone(),
         });
         if k > 0 && same(&chosen, &carried) {
@@ -124,7 +125,12 @@ pub fn mass_feedback<E>(
             (iterations[heaviest].carried.clone(), heaviest)
         }
     };
-    // The design's candidates as evaluated against the demand that carries it.
+    // Every combination evaluated against the demand that carries the design.
+    iterations[verified_in].selections = iterations[verified_in]
+        .profiles
+        .iter()
+        .map(|p| select_joint(p, motors, gearboxes, settings, rank_by))
+        .collect();
     let it = &iterations[verified_in];
     let design: Vec<Choice> = design
         .iter()

@@ -26,8 +26,11 @@ pub struct JointProfile {
     pub assistance_fraction: f64,
     pub safety_factor: f64,
     /// The limb's own moment of inertia about the joint (kg·m², everything distal, limb
-    /// straight), the yardstick of the reflected-inertia check; `None`: not checked.
+    /// straight), the yardstick of the reflected-inertia check; `None`: not limited.
     pub limb_inertia_kgm2: Option<f64>,
+    /// `false`: the transmission goes slack in swing (cable, clutch), so the wearer never
+    /// back-drives the drive and its reflected inertia is reported, not limited.
+    pub backdriven_in_swing: bool,
 }
 
 impl JointProfile {
@@ -127,6 +130,7 @@ impl JointProfile {
             assistance_fraction,
             safety_factor,
             limb_inertia_kgm2: None,
+            backdriven_in_swing: true,
         })
     }
 
@@ -134,6 +138,14 @@ impl JointProfile {
     /// reflected-inertia check.
     pub fn with_limb_inertia(mut self, limb_inertia_kgm2: f64) -> Self {
         self.limb_inertia_kgm2 = Some(limb_inertia_kgm2);
+        self
+    }
+
+    /// The same demand for a drive whose transmission goes slack in swing (a cable, a clutch):
+    /// the reflected-inertia check reports the value without a limit.
+    pub fn decoupled_in_swing(mut self) -> Self {
+        self.limb_inertia_kgm2 = None;
+        self.backdriven_in_swing = false;
         self
     }
 

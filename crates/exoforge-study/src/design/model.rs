@@ -20,6 +20,9 @@ pub struct DesignJoint {
     pub index: usize,
     pub assistance_fraction: f64,
     pub safety_factor: f64,
+    /// Whether the wearer back-drives the drive in swing (the exoskeleton file's role): the
+    /// reflected-inertia limit applies only then.
+    pub backdriven_in_swing: bool,
     /// Where its actuator sits (from the exoskeleton file), and the housing's inertia per kg of
     /// actuator.
     pub mount: Mount,
@@ -129,6 +132,10 @@ impl DesignModel {
                     },
                     mount: j.mount,
                     reflected_inertia_kgm2: 0.0,
+                    role: exoforge_core::exoskeleton::DriveRole {
+                        assistance_fraction: Some(j.assistance_fraction),
+                        backdriven_in_swing: j.backdriven_in_swing,
+                    },
                 });
             }
         }
@@ -174,7 +181,13 @@ impl DesignModel {
                     j.assistance_fraction,
                     j.safety_factor,
                 )
-                .map(|p| p.with_limb_inertia(limb_inertia[k]))
+                .map(|p| {
+                    if j.backdriven_in_swing {
+                        p.with_limb_inertia(limb_inertia[k])
+                    } else {
+                        p.decoupled_in_swing()
+                    }
+                })
                 .map_err(|e| StudyError::input(format!("[joints.{}] {e}", j.name)))
             })
             .collect()
@@ -213,7 +226,17 @@ fn design_joints(
                     available.join(", ")
                 )));
             };
-            let a = f.assistance_fraction.unwrap_or(DEFAULT_ASSISTANCE);
+            let Some(t) = exo.actuators.iter().find(|x| x.joint == name) else {
+                return Err(StudyError::input(format!(
+                    "{prefix}[joints.{name}]: the exoskeleton '{}' has no actuator at the {name} (add [actuator.{name}] to the exoskeleton file: its mount, offsets and housing inertia place the chosen drive)",
+                    exo.name
+                )));
+            };
+            // The design's [joints.X], else the drive's role in the exoskeleton file, else 1.
+            let a = f
+                .assistance_fraction
+                .or(t.role.assistance_fraction)
+                .unwrap_or(DEFAULT_ASSISTANCE);
             if !(a.is_finite() && (0.0..=1.0).contains(&a)) {
                 return Err(StudyError::input(format!(
                     "{prefix}[joints.{name}] assistance_fraction = {a}; allowed: 0 to 1 (1 = the exoskeleton supplies the whole joint torque, 0.3 = 30 % assistance)"
@@ -225,17 +248,12 @@ fn design_joints(
                     "{prefix}[joints.{name}] safety_factor = {sf}; allowed: 1 to 10"
                 )));
             }
-            let Some(t) = exo.actuators.iter().find(|x| x.joint == name) else {
-                return Err(StudyError::input(format!(
-                    "{prefix}[joints.{name}]: the exoskeleton '{}' has no actuator at the {name} (add [actuator.{name}] to the exoskeleton file: its mount, offsets and housing inertia place the chosen drive)",
-                    exo.name
-                )));
-            };
             Ok(DesignJoint {
                 name,
                 index,
                 assistance_fraction: a,
                 safety_factor: sf,
+                backdriven_in_swing: t.role.backdriven_in_swing,
                 mount: t.mount,
                 along_m: t.body.along_m,
                 normal_m: t.body.normal_m,
