@@ -247,6 +247,11 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
             "--explain, --compare and --sensitivity are separate views of a design: give one of them",
         ));
     }
+    if !args.compare.is_empty() && args.report.is_some() {
+        return Err(CliError::input(
+            "--report writes the design's report (or, with --sensitivity, the sensitivity's); --compare prints a table: give one of them",
+        ));
+    }
     if args.explain.is_some() && !args.compare.is_empty() {
         return Err(CliError::input(
             "--explain prints one candidate's checks; --compare checks whole designs side by side: give one of them",
@@ -258,7 +263,12 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
     }
     if args.sensitivity {
         let s = d.sensitivity(&config(args)?, args.config.as_deref())?;
-        return Ok(sensitivity_report(&d, &s));
+        let mut report = sensitivity_report(&d, &s);
+        if let Some(path) = &args.report {
+            let html = html::sensitivity_html(&d, &s);
+            report.files.push(Staged::text("--report", path, &html)?);
+        }
+        return Ok(report);
     }
     if !args.compare.is_empty() {
         let comparisons = args

@@ -388,3 +388,36 @@ fn compare_checks_given_designs_beside_the_chosen_one() {
         stderr(&bad)
     );
 }
+
+/// `--sensitivity --report`: the grid has one cell per joint and wearer, each showing the
+/// smallest margin of the table's row; `--compare` with `--report` is refused (it has no report).
+#[test]
+fn sensitivity_report_grid_shows_the_tables_margins() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sensitivity.html");
+    let v = json(&[
+        "design",
+        "--sensitivity",
+        "--report",
+        path.to_str().unwrap(),
+    ]);
+    let rows = v["metadata"]["sensitivity"]["rows"].as_array().unwrap();
+    // Winter's trial has measured GRF: five size variants × three joints, no cadence variants.
+    assert_eq!(rows.len(), 15);
+    let html = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(html.matches("class=\"cell\"").count(), rows.len());
+    for r in rows {
+        let m = r["min_margin"].as_f64().unwrap();
+        assert!(html.contains(&format!("{m:+.3}")), "margin {m} in the grid");
+    }
+    let out = exoforge(&[
+        "design",
+        "--compare",
+        "323772@maxon-2006+CSG-20-160",
+        "--report",
+        dir.path().join("c.html").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--report"));
+    assert!(!dir.path().join("c.html").exists());
+}

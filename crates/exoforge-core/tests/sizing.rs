@@ -2,9 +2,9 @@
 
 use exoforge_core::sizing::paper::{paper_sufficient, peak_plus_sd};
 use exoforge_core::sizing::{
-    best_joint, evaluate, mass_feedback, pareto_front, ratio_study, select_joint, Candidate, CheckId,
+    evaluate, mass_feedback, pareto_front, ratio_study, select_joint, Candidate, CheckId,
     CheckStatus, GearboxSpec, JointProfile, LifeConvention, LoopStatus, MotorSpec, RankBy,
-    RatioStudyOptions, RotorInertiaPolicy, Settings,
+    RatioStudyOptions, RotorInertiaPolicy, SearchOrder, Settings,
 };
 
 fn close(a: f64, b: f64, tol: f64) {
@@ -399,7 +399,9 @@ fn ranking_and_pareto_front() {
 fn pruned_best_equals_the_full_selections_best() {
     let mut seed = 12345u64;
     let mut next = move || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
     let motors: Vec<MotorSpec> = (0..40)
@@ -443,13 +445,16 @@ fn pruned_best_equals_the_full_selections_best() {
             let full = select_joint(&p, &motors, &gears, &s, rank_by);
             passing_seen += full.passed();
             assert_eq!(
-                best_joint(&p, &motors, &gears, &s, rank_by),
+                SearchOrder::new(&motors, &gears, &s, rank_by).best(&p, &motors, &gears, &s),
                 full.best().copied(),
                 "scale {scale}, {rank_by:?}"
             );
         }
     }
-    assert!(passing_seen > 20, "the cases must include passing candidates: {passing_seen}");
+    assert!(
+        passing_seen > 20,
+        "the cases must include passing candidates: {passing_seen}"
+    );
 }
 
 #[test]

@@ -218,10 +218,14 @@ mod tests {
             e.contains("gear_ratio = 0.5") && e.contains("1 to 10000"),
             "{e}"
         );
-        let text = "[actuator.ankle]\nmass_kg = 1\nmount = \"proximal\"\nassistance_fraction = 1.5\n";
+        let text =
+            "[actuator.ankle]\nmass_kg = 1\nmount = \"proximal\"\nassistance_fraction = 1.5\n";
         let e = parse_exoskeleton("e.toml", text).unwrap_err().to_string();
         assert!(
-            e.contains("e.toml") && e.contains("actuator.ankle") && e.contains("assistance_fraction = 1.5") && e.contains("0 to 1"),
+            e.contains("e.toml")
+                && e.contains("actuator.ankle")
+                && e.contains("assistance_fraction = 1.5")
+                && e.contains("0 to 1"),
             "{e}"
         );
     }

@@ -10,6 +10,7 @@
 use crate::escape as esc;
 use crate::plot::{self, CandidateGroup, RGBColor, Series, COLORS};
 use exoforge_study::core::sizing::{CheckStatus, JointProfile};
+use exoforge_study::design::sensitivity::Sensitivity;
 use exoforge_study::design::summary::PractitionerSummary;
 use exoforge_study::design::DesignRun;
 
@@ -343,5 +344,110 @@ pub fn practitioner_html(s: &PractitionerSummary) -> String {
                 esc(s.currency.as_deref().unwrap_or(""))
             )),
         total = s.worn_mass_kg,
+    )
+}
+
+/// The chosen design across wearers and cadences (`design --sensitivity --report`): the grid of
+/// smallest margins (joints × variants, coloured, with the check that binds) and the table.
+pub fn sensitivity_html(d: &DesignRun, s: &Sensitivity) -> String {
+    let mut variants: Vec<String> = Vec::new();
+    for r in &s.rows {
+        if !variants.contains(&r.variant) {
+            variants.push(r.variant.clone());
+        }
+    }
+    let joints: Vec<String> = d.model.joints.iter().map(|j| j.name.clone()).collect();
+    let cells: Vec<Vec<Option<plot::MarginCell>>> = joints
+        .iter()
+        .map(|j| {
+            variants
+                .iter()
+                .map(|v| {
+                    s.rows
+                        .iter()
+                        .find(|r| &r.joint == j && &r.variant == v)
+                        .map(|r| plot::MarginCell {
+                            margin: r.min_margin,
+                            binding_check: r.binding_check.unwrap_or("—").to_string(),
+                        })
+                })
+                .collect()
+        })
+        .collect();
+    let grid = plot::margin_grid(
+        &format!(
+            "Smallest margin of the chosen design ({}), per joint and wearer",
+            s.sex
+        ),
+        &variants,
+        &joints,
+        &cells,
+    );
+    let f = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.3}")
+        } else {
+            "—".into()
+        }
+    };
+    let mut table = String::new();
+    for r in &s.rows {
+        let failing: Vec<String> = r.failing.iter().map(|c| c.check.to_string()).collect();
+        table += &format!(
+            "<tr><td>{}</td><td>{:.3}</td><td>{:.1}</td><td>{:.2}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&r.variant),
+            r.stature_m,
+            r.mass_kg,
+            r.duration_ratio,
+            esc(&r.joint),
+            r.peak_torque_nm,
+            if r.passed { "yes" } else { "no" },
+            f(r.min_margin),
+            esc(r.binding_check.unwrap_or("—")),
+            esc(&failing.join(", ")),
+        );
+    }
+    let notes: String = s
+        .notes
+        .iter()
+        .map(|n| format!("<li>{}</li>", esc(n)))
+        .collect();
+    let chosen: Vec<String> = d
+        .model
+        .joints
+        .iter()
+        .zip(&d.outcome.design)
+        .map(|(j, c)| {
+            format!(
+                "{}: {}",
+                j.name,
+                c.map_or("none passes".into(), |c| d.parts.candidate_name(&c))
+            )
+        })
+        .collect();
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>Exoforge design sensitivity</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; color: #222; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
+td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: right; }}
+th {{ background: #f0f0f0; }}
+</style></head>
+<body data-plots="0">
+<h1>Sensitivity of the chosen design</h1>
+<p>{exo} on {motion}; the chosen drives ({chosen}) fixed, each wearer with their own body on the model and the drives' mass; the same checks as the design.</p>
+<ul>{notes}</ul>
+<figure id="plot-sensitivity" class="plot">{grid}<figcaption>Which check binds where: each cell the smallest margin of the joint's checks for that wearer (or cadence).</figcaption></figure>
+<table><tr><th>variant</th><th>stature (m)</th><th>mass (kg)</th><th>stride duration ×</th><th>joint</th><th>peak torque (N·m)</th><th>passes</th><th>smallest margin</th><th>binding check</th><th>failing checks</th></tr>
+{table}</table>
+<script>
+document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
+</script>
+</body></html>
+"#,
+        exo = esc(&d.model.exo.name),
+        motion = esc(&d.model.prepared.motion.motion().name),
+        chosen = esc(&chosen.join("; ")),
     )
 }

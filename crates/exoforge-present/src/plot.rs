@@ -1,7 +1,8 @@
 //! SVG plots as strings (plotters' SVG backend): line charts (linear or logarithmic x, so
 //! also Bode plots), a motor's operating points over its torque–speed envelope, the candidates'
-//! mass-vs-margin scatter with the Pareto front, and equal-mass histograms. Every text drawn is
-//! escaped by plotters' SVG backend; titles passed to [`histogram`] are escaped here.
+//! mass-vs-margin scatter with the Pareto front, equal-mass histograms and a grid of margins
+//! (which check binds where). Every text drawn is escaped by plotters' SVG backend; the texts of
+//! [`histogram`] and [`margin_grid`] are escaped here.
 
 use crate::escape;
 use plotters::prelude::*;
@@ -343,9 +344,136 @@ pub fn histogram(title: &str, quantiles: &[f64; 21], marks: &[(&str, f64)]) -> S
     svg
 }
 
+/// One cell of a [`margin_grid`]: the smallest margin and the check it belongs to.
+pub struct MarginCell {
+    pub margin: f64,
+    pub binding_check: String,
+}
+
+/// Fill of a margin: red where a check fails (< 0), amber within 10 % of a limit, green beyond.
+pub fn margin_color(margin: f64) -> &'static str {
+    if !(margin >= 0.0) {
+        "#e6735c"
+    } else if margin < 0.1 {
+        "#f5c56b"
+    } else {
+        "#7dcea0"
+    }
+}
+
+/// A grid of margins, rows × columns (e.g. joints × wearers): each cell coloured by its smallest
+/// margin ([`margin_color`]) and labelled with that margin and the check that binds; `None`
+/// cells are grey ("—"). Hand-written SVG; every text escaped.
+pub fn margin_grid(
+    title: &str,
+    columns: &[String],
+    rows: &[String],
+    cells: &[Vec<Option<MarginCell>>],
+) -> String {
+    const LEFT: f64 = 70.0;
+    const TOP: f64 = 58.0;
+    const CW: f64 = 150.0;
+    const CH: f64 = 44.0;
+    let w = LEFT + CW * columns.len() as f64 + 10.0;
+    let h = TOP + CH * rows.len() as f64 + 30.0;
+    let mut svg = format!(
+        r#"<svg class="margin-grid" xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif"><text x="{}" y="16" font-size="13" text-anchor="middle">{}</text>"#,
+        w / 2.0,
+        escape(title)
+    );
+    for (c, name) in columns.iter().enumerate() {
+        let x = LEFT + CW * (c as f64 + 0.5);
+        svg += &format!(
+            r#"<text x="{x:.1}" y="{:.1}" font-size="10" text-anchor="middle">{}</text>"#,
+            TOP - 8.0,
+            escape(name)
+        );
+    }
+    for (r, name) in rows.iter().enumerate() {
+        let y = TOP + CH * r as f64;
+        svg += &format!(
+            r#"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{}</text>"#,
+            LEFT - 6.0,
+            y + CH / 2.0 + 4.0,
+            escape(name)
+        );
+        for c in 0..columns.len() {
+            let x = LEFT + CW * c as f64;
+            let cell = cells
+                .get(r)
+                .and_then(|row| row.get(c))
+                .and_then(|x| x.as_ref());
+            let (fill, line1, line2) = match cell {
+                Some(m) => (
+                    margin_color(m.margin),
+                    if m.margin.is_finite() {
+                        format!("{:+.3}", m.margin)
+                    } else {
+                        "—".to_string()
+                    },
+                    escape(&m.binding_check),
+                ),
+                None => ("#dddddd", "—".to_string(), String::new()),
+            };
+            svg += &format!(
+                r##"<rect class="cell" x="{x:.1}" y="{y:.1}" width="{CW}" height="{CH}" fill="{fill}" stroke="#ffffff" stroke-width="2"/><text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">{line1}</text><text x="{:.1}" y="{:.1}" font-size="9" text-anchor="middle">{line2}</text>"##,
+                x + CW / 2.0,
+                y + 18.0,
+                x + CW / 2.0,
+                y + 33.0
+            );
+        }
+    }
+    svg += &format!(
+        r#"<text x="{LEFT}" y="{:.1}" font-size="10">smallest margin and the check that binds; red: fails (&lt; 0), amber: within 10 % of a limit, green: beyond</text></svg>"#,
+        h - 10.0
+    );
+    svg
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_margin_grid_has_one_cell_per_row_and_column_coloured_by_margin() {
+        let cell = |m: f64, c: &str| {
+            Some(MarginCell {
+                margin: m,
+                binding_check: c.into(),
+            })
+        };
+        let svg = margin_grid(
+            "sizes <b>",
+            &["P5".into(), "P95 & up".into()],
+            &["hip".into(), "knee".into()],
+            &[
+                vec![cell(0.2, "motor-rms-torque"), cell(-0.3, "<x>")],
+                vec![cell(0.05, "torque-speed-envelope"), None],
+            ],
+        );
+        assert!(svg.starts_with("<svg") && svg.ends_with("</svg>"));
+        assert_eq!(svg.matches("class=\"cell\"").count(), 4);
+        for (fill, n) in [
+            ("#7dcea0", 1),
+            ("#e6735c", 1),
+            ("#f5c56b", 1),
+            ("#dddddd", 1),
+        ] {
+            assert_eq!(
+                svg.matches(&format!("fill=\"{fill}\"")).count(),
+                n,
+                "{fill}"
+            );
+        }
+        assert!(svg.contains("+0.200") && svg.contains("-0.300"));
+        assert!(!svg.contains("<b>") && !svg.contains("<x>") && svg.contains("P95 &amp; up"));
+        assert_eq!(
+            margin_color(f64::NAN),
+            "#e6735c",
+            "an unknown margin is not a pass"
+        );
+    }
 
     #[test]
     fn a_line_chart_escapes_its_labels_and_draws_every_series() {

@@ -2,7 +2,7 @@
 //! (`exoforge_present::design_report`, shared with the studio), and its line chart for the
 //! hydraulic report.
 
-pub use exoforge_present::design_report::render;
+pub use exoforge_present::design_report::{render, sensitivity_html};
 pub(super) use exoforge_present::escape as esc;
 use exoforge_present::plot::{self, RGBColor};
 

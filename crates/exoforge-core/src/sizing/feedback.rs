@@ -8,7 +8,7 @@
 
 use super::checks::{GearboxSpec, MotorSpec, Settings};
 use super::profile::JointProfile;
-use super::select::{best_joint, select_joint, Candidate, JointSelection, RankBy};
+use super::select::{select_joint, Candidate, JointSelection, RankBy, SearchOrder};
 use serde::Serialize;
 
 /// The choice at one joint: motor and gearbox indices (`None` where nothing passes).
@@ -78,6 +78,7 @@ pub fn mass_feedback<E>(
     let mut iterations: Vec<Iteration> = Vec::new();
     let mut carried: Vec<Choice> = Vec::new();
     let mut status = LoopStatus::MaxIterations;
+    let order = SearchOrder::new(motors, gearboxes, settings, rank_by);
     for k in 0..max_iterations {
         progress(k, max_iterations);
         let profiles = demand(&carried)?;
@@ -86,7 +87,7 @@ pub fn mass_feedback<E>(
         }
         let chosen: Vec<Choice> = profiles
             .iter()
-            .map(|p| best_joint(p, motors, gearboxes, settings, rank_by))
+            .map(|p| order.best(p, motors, gearboxes, settings))
             .collect();
         iterations.push(Iteration {
             carried: carried.clone(),

@@ -45,7 +45,7 @@ pub use checks::{
 pub use feedback::{mass_feedback, Choice, Iteration, LoopOutcome, LoopStatus};
 pub use profile::{JointProfile, Requirements};
 pub use ratio::{ratio_study, RatioStudy, RatioStudyOptions};
-pub use select::{best_joint, pareto_front, select_joint, Candidate, JointSelection, RankBy};
+pub use select::{pareto_front, select_joint, Candidate, JointSelection, RankBy, SearchOrder};
 
 use thiserror::Error;
 

@@ -172,65 +172,88 @@ pub fn select_joint(
     }
 }
 
-/// The best passing combination only (what [`select_joint`]'s `best()` returns, identical),
-/// without evaluating every one: ranked by mass or price, the combinations are visited in
-/// ascending order of that key — known before any check runs — and the search stops at the first
-/// key above the best passing one's (ties are all visited, so the margin tie-break holds).
-/// Ranked by margin every combination must be evaluated.
-pub fn best_joint(
-    p: &JointProfile,
-    motors: &[MotorSpec],
-    gearboxes: &[GearboxSpec],
-    s: &Settings,
+/// The order in which [`SearchOrder::best`] visits the combinations: ascending in the ranking's
+/// leading key (mass; or price, then mass), which is known before any check runs. It depends on
+/// the catalog and settings only, so the mass loop builds it once for all joints and passes.
+#[derive(Clone, Debug)]
+pub struct SearchOrder {
     rank_by: RankBy,
-) -> Option<Candidate> {
-    if rank_by == RankBy::Margin {
-        return select_joint(p, motors, gearboxes, s, rank_by).best().copied();
-    }
-    let inf = f64::INFINITY;
-    // (primary, secondary) sort key: the ranking's leading terms, unknown = last.
-    let key = |m: &MotorSpec, g: Option<&GearboxSpec>| {
-        let mass = combination_mass_kg(m, g, s).unwrap_or(inf);
-        match rank_by {
-            RankBy::Price => (combination_price(m, g).unwrap_or(inf), mass),
-            _ => (mass, 0.0),
-        }
-    };
-    let mut order: Vec<((f64, f64), usize, Option<usize>)> = Vec::new();
-    for (i, m) in motors.iter().enumerate() {
-        if m.needs_gearbox {
-            for (k, g) in gearboxes.iter().enumerate() {
-                order.push((key(m, Some(g)), i, Some(k)));
+    /// (key, motor index, gearbox index), sorted.
+    order: Vec<((f64, f64), usize, Option<usize>)>,
+}
+
+impl SearchOrder {
+    pub fn new(
+        motors: &[MotorSpec],
+        gearboxes: &[GearboxSpec],
+        s: &Settings,
+        rank_by: RankBy,
+    ) -> Self {
+        let inf = f64::INFINITY;
+        let key = |m: &MotorSpec, g: Option<&GearboxSpec>| {
+            let mass = combination_mass_kg(m, g, s).unwrap_or(inf);
+            match rank_by {
+                RankBy::Price => (combination_price(m, g).unwrap_or(inf), mass),
+                _ => (mass, 0.0),
             }
-        } else {
-            order.push((key(m, None), i, None));
+        };
+        let mut order = Vec::new();
+        if rank_by != RankBy::Margin {
+            for (i, m) in motors.iter().enumerate() {
+                if m.needs_gearbox {
+                    for (k, g) in gearboxes.iter().enumerate() {
+                        order.push((key(m, Some(g)), i, Some(k)));
+                    }
+                } else {
+                    order.push((key(m, None), i, None));
+                }
+            }
+            order.sort_by(|a, b| {
+                a.0 .0
+                    .total_cmp(&b.0 .0)
+                    .then(a.0 .1.total_cmp(&b.0 .1))
+                    .then((a.1, a.2).cmp(&(b.1, b.2)))
+            });
         }
+        SearchOrder { rank_by, order }
     }
-    order.sort_by(|a, b| {
-        a.0 .0
-            .total_cmp(&b.0 .0)
-            .then(a.0 .1.total_cmp(&b.0 .1))
-            .then((a.1, a.2).cmp(&(b.1, b.2)))
-    });
-    let req = p.requirements();
-    let mut best: Option<(Candidate, (f64, f64))> = None;
-    for &(k, i, g) in &order {
-        if let Some((_, bk)) = best {
-            if k.0 > bk.0 || (k.0 == bk.0 && k.1 > bk.1) {
-                break;
+
+    /// The best passing combination only — exactly [`select_joint`]'s `best()` — without
+    /// evaluating every one: the combinations are visited in key order and the search stops at
+    /// the first key above the best passing one's (equal keys are all visited, so the margin
+    /// tie-break holds). Ranked by margin, every combination is evaluated.
+    pub fn best(
+        &self,
+        p: &JointProfile,
+        motors: &[MotorSpec],
+        gearboxes: &[GearboxSpec],
+        s: &Settings,
+    ) -> Option<Candidate> {
+        if self.rank_by == RankBy::Margin {
+            return select_joint(p, motors, gearboxes, s, self.rank_by)
+                .best()
+                .copied();
+        }
+        let req = p.requirements();
+        let mut best: Option<(Candidate, (f64, f64))> = None;
+        for &(k, i, g) in &self.order {
+            if let Some((_, bk)) = best {
+                if k.0 > bk.0 || (k.0 == bk.0 && k.1 > bk.1) {
+                    break;
+                }
+            }
+            let e = evaluate(p, &req, &motors[i], g.map(|g| &gearboxes[g]), s);
+            let c = Candidate::of(i, g, &e);
+            if c.passed
+                && best
+                    .as_ref()
+                    .is_none_or(|(b, _)| compare(&c, b, self.rank_by) == Ordering::Less)
+            {
+                best = Some((c, k));
             }
         }
-        let e = evaluate(p, &req, &motors[i], g.map(|g| &gearboxes[g]), s);
-        let c = Candidate::of(i, g, &e);
-        if c.passed
-            && best
-                .as_ref()
-                .is_none_or(|(b, _)| compare(&c, b, rank_by) == Ordering::Less)
-        {
-            best = Some((c, k));
-        }
+        best.map(|(c, _)| c)
     }
-    best.map(|(c, _)| c)
 }
 
 /// `a` is at least as good as `b` in mass, price (unknown = worst) and margin, and better in one.
