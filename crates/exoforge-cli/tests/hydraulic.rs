@@ -298,6 +298,22 @@ fn design_with_hydraulic_actuation_plots_length_velocity_pressure() {
         assert!(text.contains(id), "{id}");
     }
     assert_eq!(text.matches("<svg").count(), 3);
+    // The practitioner's summary: in the JSON (both legs: twice each joint's supply energy) and
+    // in the report.
+    let s = &v["metadata"]["summary"];
+    let per_joint: f64 = s["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["supply_energy_j"].as_f64().unwrap())
+        .sum();
+    let total = s["supply_energy_per_stride_j"].as_f64().unwrap();
+    assert!(
+        (total - 2.0 * per_joint).abs() < 1e-9 * total,
+        "{total} {per_joint}"
+    );
+    assert!(s["accumulator_volume_m3"].as_f64().unwrap() > 0.0);
+    assert!(text.contains("id=\"practitioner\"") && text.contains("accumulator"));
     fails_with(
         &["design", "--quiet", "--pressure-MPa", "8"],
         "go with --actuation hydraulic",

@@ -194,3 +194,60 @@ fn sensitivity_reproduces_the_design_and_scales_with_size_and_cadence() {
     assert!((speed("P50, stride × 0.8") - base / 0.8).abs() < 1e-9 * base);
     assert!((speed("P50, stride × 1.25") - base / 1.25).abs() < 1e-9 * base);
 }
+
+/// The hydraulic summary on the default design: the supply energy is p_s × the flow volume of
+/// every joint (both legs), a load-following supply needs less and the joints' positive work
+/// less still; the two legs' mean flow is twice one leg's; the budget adds up.
+#[test]
+fn hydraulic_summary_energy_flow_and_budget_follow_from_the_evaluation() {
+    use exoforge_study::design::DesignModel;
+    use exoforge_study::hydraulic::LegInputs;
+    let cfg = DesignFile::default();
+    let model = DesignModel::new(
+        exoforge_study::design::study_from_file(&cfg, None)
+            .unwrap()
+            .prepare()
+            .unwrap(),
+        &cfg,
+    )
+    .unwrap();
+    let catalog = CatalogChoice::Bundled.open().unwrap();
+    let inputs = LegInputs {
+        geometry: None,
+        pressure_mpa: None,
+    };
+    let leg = model.hydraulic(&inputs, &catalog).unwrap();
+    let s = model
+        .hydraulic_summary(&leg, &EnergyOptions::default())
+        .unwrap();
+    assert_eq!(s.joints.len(), 3);
+    let w = &model.prepared.cycle.weight_s;
+    let mut volume = 0.0;
+    for j in &leg.joints {
+        volume += j.flow_m3ps.iter().zip(w).map(|(q, w)| q * w).sum::<f64>();
+    }
+    let period: f64 = w.iter().sum();
+    assert!((s.supply_energy_per_stride_j - 2.0 * leg.supply_pa * volume).abs() < 1e-9);
+    // The other leg is interpolated half a stride later: the mean to interpolation error.
+    let one_leg = volume / period;
+    assert!(
+        (s.mean_flow_m3ps - 2.0 * one_leg).abs() < 2e-3 * one_leg,
+        "{} vs {}",
+        s.mean_flow_m3ps,
+        2.0 * one_leg
+    );
+    assert!(s.peak_flow_m3ps >= s.mean_flow_m3ps && s.accumulator_volume_m3 > 0.0);
+    assert!(s.load_energy_per_stride_j <= s.supply_energy_per_stride_j);
+    assert!(s.positive_work_per_stride_j <= s.load_energy_per_stride_j);
+    assert!(
+        s.positive_work_per_stride_j > 10.0,
+        "{}",
+        s.positive_work_per_stride_j
+    );
+    let wh = s.supply_energy_per_stride_j * (3600.0 / period) / 3600.0;
+    assert!((s.battery_energy_wh - wh).abs() < 1e-9);
+    let sum: f64 = s.mass_budget.iter().map(|m| m.mass_kg).sum();
+    assert!((sum - s.known_worn_mass_kg).abs() < 1e-12);
+    // Frames 2 × (2.0 + 1.2 + 0.9 + 0.4) kg and payload 2 × 5 kg.
+    assert!((s.known_worn_mass_kg - 19.0).abs() < 1e-12);
+}

@@ -11,6 +11,8 @@ use crate::error::CliError;
 use crate::hydraulic::summary_report;
 use crate::report::{Report, Staged};
 use exoforge_study::core::hydraulics::cylinder::CylinderSample;
+use exoforge_study::design::hydraulic_summary::HydraulicSummary;
+use exoforge_study::design::summary::EnergyOptions;
 use exoforge_study::design::{catalog_from_file, study_from_file, DesignModel};
 use exoforge_study::hydraulic::{JointResult, LegHydraulics, LegInputs};
 use plotters::style::{RGBColor, BLUE, GREEN, RED};
@@ -39,16 +41,82 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
         model.exo.name,
         model.prepared.motion.motion().name
     );
+    let practitioner = model.hydraulic_summary(&leg, &EnergyOptions::from_file(&cfg)?)?;
+    let lines = summary_lines(&practitioner);
     let mut r = summary_report(&title, &leg);
     if let Some(path) = &args.report {
-        let html = render(&model, &leg, &r);
+        let html = render(&model, &leg, &r, &lines);
         r.files.push(Staged::text("--report", path, &html)?);
     }
     let mut notes: Vec<String> = model.notes.clone();
     notes.push("demand: the design's actuator torque per joint (assistance fraction × safety factor, exoskeleton without actuators on the model)".into());
     notes.extend(leg.notes.iter().cloned());
+    notes.extend(lines.iter().map(|l| format!("summary {l}")));
     r.notes = notes;
+    r.metadata.insert(
+        "summary".into(),
+        serde_json::to_value(&practitioner).unwrap_or(serde_json::Value::Null),
+    );
     Ok(r)
+}
+
+/// The practitioner's summary as sentences (terminal notes and the HTML report).
+fn summary_lines(s: &HydraulicSummary) -> Vec<String> {
+    let mut out: Vec<String> = s
+        .joints
+        .iter()
+        .map(|j| {
+            format!(
+                "{}: {} {}; per stride (one leg) positive work {:.2} J, drawn at the supply {:.2} J (a load-following supply: {:.2} J); flow mean {:.3} L/min, peak {:.3} L/min",
+                j.joint,
+                j.kind,
+                j.size,
+                j.positive_work_j,
+                j.supply_energy_j,
+                j.load_energy_j,
+                6e4 * j.mean_flow_m3ps,
+                6e4 * j.peak_flow_m3ps
+            )
+        })
+        .collect();
+    out.push(format!(
+        "supply (both legs, the other half a stride later): flow mean {:.3} L/min, peak {:.3} L/min; a pump of the mean flow needs an accumulator of {:.1} cm³ (the swing of ∫(Q − Q̄)dt); pump hydraulic power {:.1} W with it, {:.1} W without",
+        6e4 * s.mean_flow_m3ps,
+        6e4 * s.peak_flow_m3ps,
+        1e6 * s.accumulator_volume_m3,
+        s.pump_power_mean_w,
+        s.pump_power_peak_w
+    ));
+    out.push(format!(
+        "energy per stride (both legs): {:.2} J drawn at {:.2} MPa, {:.2} J at a load-following supply, {:.2} J positive work at the joints",
+        s.supply_energy_per_stride_j,
+        s.supply_pa / 1e6,
+        s.load_energy_per_stride_j,
+        s.positive_work_per_stride_j
+    ));
+    out.push(format!(
+        "battery (lower bound): {:.2} h of walking at {:.1} strides per minute = {:.1} Wh of hydraulic energy = {:.3} kg of cells at {:.0} Wh/kg ({}), {} the payload of {:.3} kg",
+        s.options.walking_time_h,
+        s.strides_per_hour / 60.0,
+        s.battery_energy_wh,
+        s.battery_cell_mass_kg,
+        s.options.energy_density_wh_per_kg,
+        s.energy_density_source,
+        if s.battery_cell_mass_kg <= s.payload_kg { "within" } else { "MORE than" },
+        s.payload_kg
+    ));
+    let items: Vec<String> = s
+        .mass_budget
+        .iter()
+        .map(|m| format!("{} {:.3} kg", m.item, m.mass_kg))
+        .collect();
+    out.push(format!(
+        "worn mass known (both legs): {:.3} kg = {}; cylinders, hoses, valves and pump: not known",
+        s.known_worn_mass_kg,
+        items.join(" + ")
+    ));
+    out.extend(s.notes.iter().cloned());
+    out
 }
 
 /// Per joint, one value per stride sample (cylinders only: empty for a rotary motor).
@@ -56,7 +124,12 @@ fn per_sample(j: &JointResult, f: &dyn Fn(&CylinderSample) -> f64) -> Vec<f64> {
     j.samples.iter().flatten().map(f).collect()
 }
 
-fn render(model: &DesignModel, leg: &LegHydraulics, summary: &Report) -> String {
+fn render(
+    model: &DesignModel,
+    leg: &LegHydraulics,
+    summary: &Report,
+    practitioner: &[String],
+) -> String {
     let pct: Vec<f64> = model
         .prepared
         .cycle_fractions()
@@ -105,6 +178,10 @@ fn render(model: &DesignModel, leg: &LegHydraulics, summary: &Report) -> String 
         1e-6,
     );
     let table = summary.render(crate::report::Format::Table);
+    let practitioner: String = practitioner
+        .iter()
+        .map(|l| format!("<li>{}</li>", esc(l)))
+        .collect();
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>Exoforge hydraulic design report</title>
@@ -119,6 +196,8 @@ figure {{ margin: 1em 0; }}
 <p>{exo} on {motion}; supply {supply:.2} MPa.</p>
 <h2>Per joint</h2>
 <pre>{table}</pre>
+<h2>Practitioner's summary</h2>
+<ul id="practitioner">{practitioner}</ul>
 <h2>Cylinder length</h2>
 <figure id="plot-length" class="plot">{length}<figcaption>Pin-to-pin length L(q) over the gait cycle.</figcaption></figure>
 <h2>Piston velocity</h2>

@@ -4,6 +4,7 @@
 //! recomputed, until the choice is stable). docs/design.md.
 
 pub mod compare;
+pub mod hydraulic_summary;
 pub mod json;
 mod model;
 pub mod paper;
