@@ -17,8 +17,8 @@ use exoforge_core::gait::phases::{
 };
 use exoforge_core::motion::derivative;
 use exoforge_core::sizing::{
-    mass_feedback, ratio_study, Candidate, GearboxSpec, JointProfile, MotorSpec, RankBy,
-    RatioStudyOptions, Settings,
+    mass_feedback, ratio_study, Candidate, GearboxSpec, JointProfile, MotorDemand, MotorSpec,
+    RankBy, RatioStudyOptions, Settings,
 };
 use exoforge_core::spatial::Vec3;
 use exoforge_core::template::human::leg_chain;
@@ -325,10 +325,12 @@ fn bench(c: &mut Criterion) {
             profiles
                 .iter()
                 .flat_map(|p| {
+                    let demand = MotorDemand::of(p);
                     motors
                         .iter()
                         .filter(|m| m.needs_gearbox)
-                        .map(|m| ratio_study(p, m, &s, &o))
+                        .map(|m| ratio_study(&demand, m, &s, &o))
+                        .collect::<Vec<_>>()
                 })
                 .count()
         })

@@ -3,8 +3,8 @@
 use exoforge_core::sizing::paper::{paper_sufficient, peak_plus_sd};
 use exoforge_core::sizing::{
     evaluate, mass_feedback, pareto_front, ratio_study, select_joint, Candidate, CheckId,
-    CheckStatus, GearboxSpec, JointProfile, LifeConvention, LoopStatus, MotorSpec, RankBy,
-    RatioStudyOptions, RotorInertiaPolicy, SearchOrder, Settings,
+    CheckStatus, GearboxSpec, JointProfile, LifeConvention, LoopStatus, MotorDemand, MotorSpec,
+    RankBy, RatioStudyOptions, RotorInertiaPolicy, SearchOrder, Settings,
 };
 
 fn close(a: f64, b: f64, tol: f64) {
@@ -310,7 +310,7 @@ fn ratio_band_and_inertia_matched_optimum_by_hand() {
         max_ratio: 400.0,
         points: 200,
     };
-    let st = ratio_study(&p, &motor(), &settings(), &o);
+    let st = ratio_study(&MotorDemand::of(&p), &motor(), &settings(), &o);
     // Lower edge, RMS: 211.3125/N² + 0.00625 + 2.5e-7·N² = 0.2² → N = 81.1297.
     // Upper edge, envelope at sample 1: 20/(0.8·N·2.4) + 2N/240 = 1 → N² − 120N + 1250 = 0 →
     // N = 108.4768.

@@ -272,7 +272,7 @@ impl CheckId {
         CheckId::GearLife,
     ];
 
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             CheckId::RotorInertia => "rotor-inertia",
             CheckId::MotorRmsTorque => "motor-rms-torque",
@@ -320,7 +320,7 @@ impl CheckId {
         (self as usize) < CheckId::Mass as usize
     }
 
-    pub fn unit(self) -> &'static str {
+    pub const fn unit(self) -> &'static str {
         match self {
             CheckId::RotorInertia => "kg·m²",
             CheckId::MotorMaxSpeed
@@ -365,8 +365,21 @@ pub struct Check {
     pub note: &'static str,
 }
 
+/// Every check blank, in [`CheckId::ALL`] order (built at compile time: an evaluation starts
+/// from a copy).
+pub(crate) const BLANK_CHECKS: [Check; CHECK_COUNT] = {
+    let mut out = [Check::blank(CheckId::RotorInertia); CHECK_COUNT];
+    let mut k = 0;
+    while k < CHECK_COUNT {
+        out[k] = Check::blank(CheckId::ALL[k]);
+        k += 1;
+    }
+    out
+};
+
 impl Check {
-    fn blank(id: CheckId) -> Self {
+    /// A check that did not apply (yet): the starting point of every evaluation.
+    pub(crate) const fn blank(id: CheckId) -> Self {
         Check {
             id,
             name: id.name(),
@@ -527,46 +540,123 @@ fn envelope(m: &MotorSpec, u: f64) -> Option<(f64, f64, &'static str)> {
     Some((ts, w0, note))
 }
 
-pub(crate) fn motor_side(
-    p: &JointProfile,
-    n: f64,
-    eta: f64,
-    j_total: f64,
-    env: Option<(f64, f64)>,
-) -> MotorSide {
-    let (a, b) = env.map_or((0.0, 0.0), |(ts, w0)| (1.0 / ts, 1.0 / w0));
-    let mut out = MotorSide::default();
-    let (mut sum_w, mut sum_t2) = (0.0, 0.0);
-    // Driving: τ/(Nη); back-driven: τη/N; inertia J·N·q̈ (no division in the loop).
-    let (driving, driven, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
-    let samples = p
-        .torque_nm
-        .iter()
-        .zip(&p.velocity_radps)
-        .zip(&p.acceleration_radps2)
-        .zip(&p.weight_s);
-    for (((&t, &v), &acc), &w) in samples {
-        let through = t * if t * v >= 0.0 { driving } else { driven };
-        let tm = through + inertial * acc;
-        let wm = n * v;
-        sum_w += w;
-        sum_t2 += w * tm * tm;
-        out.peak_torque_nm = out.peak_torque_nm.max(tm.abs());
-        out.peak_speed_radps = out.peak_speed_radps.max(wm.abs());
-        out.envelope = out.envelope.max((a * tm + b * wm).abs());
+/// What the motor checks need of a joint's demand, prepared once per demand so that each
+/// motor × gearbox costs one branch-free pass over the samples. With the driving/back-driven
+/// split fixed by the joint (τq̇ ≥ 0 drives the motor), the motor torque is
+/// τ_m,i = d·τᵈᵢ + e·τᵇᵢ + I·q̈ᵢ (d = 1/(Nη), e = η/N, I = J·N; τᵈ, τᵇ the driving and back-driven
+/// parts of τ, disjoint), so its mean square is a quadratic form in (d, e, I) over six sums,
+/// and the peak speed is N·max|q̇|.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotorDemand {
+    driving_nm: Vec<f64>,
+    driven_nm: Vec<f64>,
+    acceleration_radps2: Vec<f64>,
+    velocity_radps: Vec<f64>,
+    /// Σw, Σwτᵈ², Σwτᵇ², Σwq̈², Σwτᵈq̈, Σwτᵇq̈.
+    sums: [f64; 6],
+    max_speed_radps: f64,
+    hold_torque_nm: f64,
+    limb_inertia_kgm2: Option<f64>,
+    backdriven_in_swing: bool,
+}
+
+impl MotorDemand {
+    pub fn of(p: &JointProfile) -> Self {
+        let n = p.len();
+        let (mut driving_nm, mut driven_nm) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let mut sums = [0.0; 6];
+        let mut max_speed_radps = 0.0f64;
+        for i in 0..n {
+            let (t, v, a, w) = (
+                p.torque_nm[i],
+                p.velocity_radps[i],
+                p.acceleration_radps2[i],
+                p.weight_s[i],
+            );
+            let (td, tb) = if t * v >= 0.0 { (t, 0.0) } else { (0.0, t) };
+            driving_nm.push(td);
+            driven_nm.push(tb);
+            sums[0] += w;
+            sums[1] += w * td * td;
+            sums[2] += w * tb * tb;
+            sums[3] += w * a * a;
+            sums[4] += w * td * a;
+            sums[5] += w * tb * a;
+            max_speed_radps = max_speed_radps.max(v.abs());
+        }
+        MotorDemand {
+            driving_nm,
+            driven_nm,
+            acceleration_radps2: p.acceleration_radps2.clone(),
+            velocity_radps: p.velocity_radps.clone(),
+            sums,
+            max_speed_radps,
+            hold_torque_nm: p.hold_torque_nm,
+            limb_inertia_kgm2: p.limb_inertia_kgm2,
+            backdriven_in_swing: p.backdriven_in_swing,
+        }
     }
-    out.rms_torque_nm = (sum_t2 / sum_w).sqrt();
-    out.hold_torque_nm = p.hold_torque_nm.abs() / (n * eta);
-    if env.is_none() {
-        out.envelope = f64::NAN;
+
+    /// (Σw, Σw c², Σw q̈²) with cᵢ = τᵢ/η driving, τᵢη back-driven: the ratio study's moments.
+    pub(crate) fn ratio_moments(&self, eta: f64) -> (f64, f64, f64) {
+        let [sw, s_dd, s_bb, s_aa, _, _] = self.sums;
+        (sw, s_dd / (eta * eta) + s_bb * eta * eta, s_aa)
     }
-    out
+
+    /// Motor-side figures at ratio `n`, efficiency `eta`, inertia `j_total` (rotor + gear input)
+    /// and envelope intercepts `env` = (T_s, ω₀): τ_m = τ/(Nη) when driving, τη/N when
+    /// back-driven, + J·N·q̈; ω_m = N·q̇.
+    pub(crate) fn side(
+        &self,
+        n: f64,
+        eta: f64,
+        j_total: f64,
+        env: Option<(f64, f64)>,
+    ) -> MotorSide {
+        let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
+        let [sw, s_dd, s_bb, s_aa, s_da, s_ba] = self.sums;
+        let sum_t2 = d * d * s_dd
+            + e * e * s_bb
+            + inertial * inertial * s_aa
+            + 2.0 * inertial * (d * s_da + e * s_ba);
+        // |τ_m/T_s + ω_m/ω₀| with ω_m = N q̇: b = N/ω₀.
+        let (a, b) = env.map_or((0.0, 0.0), |(ts, w0)| (1.0 / ts, n / w0));
+        // Four independent maxima (no loop-carried chain through one accumulator); `bigger`
+        // is one maxsd (the inputs are finite: JointProfile::new checks them).
+        let bigger = |m: f64, x: f64| if x > m { x } else { m };
+        let (mut peak, mut envelope) = ([0.0f64; 4], [0.0f64; 4]);
+        let samples = self
+            .driving_nm
+            .chunks(4)
+            .zip(self.driven_nm.chunks(4))
+            .zip(self.acceleration_radps2.chunks(4))
+            .zip(self.velocity_radps.chunks(4));
+        for (((td, tb), acc), v) in samples {
+            for k in 0..td.len() {
+                let tm = d * td[k] + e * tb[k] + inertial * acc[k];
+                peak[k] = bigger(peak[k], tm.abs());
+                envelope[k] = bigger(envelope[k], (a * tm + b * v[k]).abs());
+            }
+        }
+        let max4 = |v: [f64; 4]| bigger(bigger(v[0], v[1]), bigger(v[2], v[3]));
+        MotorSide {
+            rms_torque_nm: (sum_t2.max(0.0) / sw).sqrt(),
+            peak_torque_nm: max4(peak),
+            peak_speed_radps: n * self.max_speed_radps,
+            envelope: if env.is_some() {
+                max4(envelope)
+            } else {
+                f64::NAN
+            },
+            hold_torque_nm: self.hold_torque_nm.abs() / (n * eta),
+        }
+    }
 }
 
 /// The motor checks (indices < `CheckId::Mass`) at ratio `n`, efficiency `eta` and gearbox input
 /// inertia `j_gear`; returns the motor-side figures and the reflected inertia.
 pub(crate) fn motor_checks(
-    p: &JointProfile,
+    p: &MotorDemand,
     m: &MotorSpec,
     n: f64,
     eta: f64,
@@ -605,7 +695,7 @@ pub(crate) fn motor_checks(
         },
     };
     let env = envelope(m, s.supply_voltage_v);
-    let side = motor_side(p, n, eta, j_total, env.map(|(t, w, _)| (t, w)));
+    let side = p.side(n, eta, j_total, env.map(|(t, w, _)| (t, w)));
     checks[MotorRmsTorque as usize] = match m.continuous_torque_nm {
         Some(limit) => upper(MotorRmsTorque, side.rms_torque_nm, limit),
         None => missing(
@@ -688,7 +778,8 @@ pub(crate) fn motor_checks(
 }
 
 /// Every check of `motor` (through `gearbox`, or alone when it has an integrated gear) against
-/// the demand `p` with its requirements `req`.
+/// the demand `p` with its requirements `req`. Evaluating many candidates against one demand:
+/// [`evaluate_with`] and one [`MotorDemand`].
 pub fn evaluate(
     p: &JointProfile,
     req: &Requirements,
@@ -696,8 +787,19 @@ pub fn evaluate(
     gearbox: Option<&GearboxSpec>,
     s: &Settings,
 ) -> Evaluation {
+    evaluate_with(&MotorDemand::of(p), req, motor, gearbox, s)
+}
+
+/// [`evaluate`] against a demand prepared once ([`MotorDemand::of`] the same profile as `req`).
+pub fn evaluate_with(
+    p: &MotorDemand,
+    req: &Requirements,
+    motor: &MotorSpec,
+    gearbox: Option<&GearboxSpec>,
+    s: &Settings,
+) -> Evaluation {
     use CheckId::*;
-    let mut checks = CheckId::ALL.map(Check::blank);
+    let mut checks = BLANK_CHECKS;
     let (n, eta, eta_assumed, j_gear) = match gearbox {
         Some(g) => (
             g.ratio,
@@ -872,4 +974,83 @@ pub fn operating_points(p: &JointProfile, n: f64, eta: f64, j_total: f64) -> Vec
 /// The envelope's intercepts (T_s(U) N·m, ω₀(U) rad/s) of `m` at supply voltage `u`, if known.
 pub fn envelope_at(m: &MotorSpec, u: f64) -> Option<(f64, f64)> {
     envelope(m, u).map(|(t, w, _)| (t, w))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The prepared demand's closed-form RMS and unrolled maxima equal the direct per-sample
+    /// sums (τ_m = τ/(Nη) driving, τη/N back-driven, + J N q̈; ω_m = N q̇) on a demand with
+    /// both signs of power, at ratios from direct drive to 400:1.
+    #[test]
+    fn the_prepared_demand_equals_the_per_sample_sums() {
+        let n = 67; // not a multiple of the four lanes
+        let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.015).collect();
+        let torque: Vec<f64> = (0..n)
+            .map(|i| 40.0 * (0.21 * i as f64).sin() + 5.0)
+            .collect();
+        let velocity: Vec<f64> = (0..n)
+            .map(|i| 3.0 * (0.13 * i as f64 + 0.4).cos())
+            .collect();
+        let acceleration: Vec<f64> = (0..n).map(|i| 60.0 * (0.29 * i as f64).sin()).collect();
+        let p = JointProfile::new(
+            "knee",
+            time,
+            &torque,
+            velocity,
+            acceleration,
+            Some(1.02),
+            7.0,
+            1.0,
+            1.0,
+        )
+        .unwrap();
+        let d = MotorDemand::of(&p);
+        for (ratio, eta, j, env) in [
+            (1.0, 1.0, 5e-4, Some((60.0, 40.0))),
+            (9.0, 0.9, 6e-5, Some((2.0, 300.0))),
+            (160.0, 0.7, 3.06e-4, None),
+            (400.0, 0.8, 1e-6, Some((0.5, 900.0))),
+        ] {
+            let (mut sw, mut s2, mut peak, mut speed, mut envelope) =
+                (0.0, 0.0, 0.0f64, 0.0f64, 0.0f64);
+            for i in 0..n {
+                let (t, v, a, w) = (
+                    p.torque_nm[i],
+                    p.velocity_radps[i],
+                    p.acceleration_radps2[i],
+                    p.weight_s[i],
+                );
+                let tm = if t * v >= 0.0 {
+                    t / (ratio * eta)
+                } else {
+                    t * eta / ratio
+                } + j * ratio * a;
+                let wm = ratio * v;
+                sw += w;
+                s2 += w * tm * tm;
+                peak = peak.max(tm.abs());
+                speed = speed.max(wm.abs());
+                if let Some((ts, w0)) = env {
+                    envelope = envelope.max((tm / ts + wm / w0).abs());
+                }
+            }
+            let side = d.side(ratio, eta, j, env);
+            let rms = (s2 / sw).sqrt();
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-9);
+            assert!(
+                close(side.rms_torque_nm, rms),
+                "{ratio}: {} vs {rms}",
+                side.rms_torque_nm
+            );
+            assert!(close(side.peak_torque_nm, peak), "{ratio}");
+            assert!(close(side.peak_speed_radps, speed), "{ratio}");
+            match env {
+                Some(_) => assert!(close(side.envelope, envelope), "{ratio}"),
+                None => assert!(side.envelope.is_nan()),
+            }
+            assert!(close(side.hold_torque_nm, 7.0 / (ratio * eta)));
+        }
+    }
 }

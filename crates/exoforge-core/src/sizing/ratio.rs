@@ -6,8 +6,7 @@
 //! RMS² = ⟨c²⟩/N² + 2J⟨c·q̈⟩ + J²N²⟨q̈²⟩, minimal at N* = (⟨c²⟩/⟨q̈²⟩)^¼ / √J — the
 //! inertia-matched ratio (with J = 0 the RMS falls with N and N* is the top of the range).
 
-use super::checks::{motor_checks, Check, CheckId, MotorSpec, Settings, CHECK_COUNT};
-use super::profile::JointProfile;
+use super::checks::{motor_checks, CheckId, MotorDemand, MotorSpec, Settings, BLANK_CHECKS};
 use serde::Serialize;
 
 /// Range and resolution of the study.
@@ -57,22 +56,12 @@ impl RatioStudy {
 }
 
 fn motor_pass(
-    p: &JointProfile,
+    p: &MotorDemand,
     m: &MotorSpec,
     n: f64,
     s: &Settings,
 ) -> (bool, Option<&'static str>, f64) {
-    let mut checks = CheckId::ALL.map(|id| Check {
-        id,
-        name: id.name(),
-        value: None,
-        limit: None,
-        margin: None,
-        unit: id.unit(),
-        status: super::CheckStatus::NotApplicable,
-        missing: "",
-        note: "",
-    });
+    let mut checks = BLANK_CHECKS;
     let (side, _) = motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut checks);
     let failing = checks[..CheckId::Mass as usize]
         .iter()
@@ -83,13 +72,12 @@ fn motor_pass(
                 .total_cmp(&b.margin.unwrap_or(f64::NEG_INFINITY))
         })
         .map(|c| c.name);
-    let _ = CHECK_COUNT;
     (failing.is_none(), failing, side.rms_torque_nm)
 }
 
-/// The ratio study of `motor` against the demand `p`.
+/// The ratio study of `motor` against the demand `p` ([`MotorDemand::of`] the joint's profile).
 pub fn ratio_study(
-    p: &JointProfile,
+    p: &MotorDemand,
     motor: &MotorSpec,
     s: &Settings,
     o: &RatioStudyOptions,
@@ -111,8 +99,10 @@ pub fn ratio_study(
         .collect();
     let first = results.iter().position(|r| r.0);
     let last = results.iter().rposition(|r| r.0);
+    // Bisection in log N between neighbouring grid points: 26 halvings leave
+    // ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
     let refine = |mut good: f64, mut bad: f64| {
-        for _ in 0..40 {
+        for _ in 0..26 {
             let mid = (good * bad).sqrt();
             if motor_pass(p, motor, mid, s).0 {
                 good = mid;
@@ -148,20 +138,7 @@ pub fn ratio_study(
         _ => (None, false, results[points - 1].1, None),
     };
     // Closed-form optimum of the RMS motor torque.
-    let eta = s.default_gear_efficiency;
-    let (mut c2, mut a2, mut w) = (0.0, 0.0, 0.0);
-    for i in 0..p.len() {
-        let (t, v, acc, wi) = (
-            p.torque_nm[i],
-            p.velocity_radps[i],
-            p.acceleration_radps2[i],
-            p.weight_s[i],
-        );
-        let c = if t * v >= 0.0 { t / eta } else { t * eta };
-        c2 += wi * c * c;
-        a2 += wi * acc * acc;
-        w += wi;
-    }
+    let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
     let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
     let optimum = if j > 0.0 && a2 > 0.0 {
         ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()

@@ -1,8 +1,8 @@
 //! Every motor × gearbox combination of one joint, evaluated, counted and ranked.
 
 use super::checks::{
-    combination_mass_kg, combination_price, evaluate, CheckId, Evaluation, GearboxSpec, MotorSpec,
-    Settings, CHECK_COUNT,
+    combination_mass_kg, combination_price, evaluate_with, CheckId, Evaluation, GearboxSpec,
+    MotorDemand, MotorSpec, Settings, CHECK_COUNT,
 };
 use super::profile::{JointProfile, Requirements};
 use rayon::prelude::*;
@@ -133,6 +133,7 @@ pub fn select_joint(
     rank_by: RankBy,
 ) -> JointSelection {
     let req = p.requirements();
+    let demand = MotorDemand::of(p);
     // Motors in parallel (on all cores), candidates in catalog order.
     let candidates: Vec<Candidate> = motors
         .par_iter()
@@ -143,9 +144,9 @@ pub fn select_joint(
             } else {
                 vec![None]
             };
-            let req = &req;
+            let (req, demand) = (&req, &demand);
             with.into_iter().map(move |k| {
-                let e = evaluate(p, req, m, k.map(|k| &gearboxes[k]), s);
+                let e = evaluate_with(demand, req, m, k.map(|k| &gearboxes[k]), s);
                 Candidate::of(i, k, &e)
             })
         })
@@ -235,6 +236,7 @@ impl SearchOrder {
                 .copied();
         }
         let req = p.requirements();
+        let demand = MotorDemand::of(p);
         let mut best: Option<(Candidate, (f64, f64))> = None;
         for &(k, i, g) in &self.order {
             if let Some((_, bk)) = best {
@@ -242,7 +244,7 @@ impl SearchOrder {
                     break;
                 }
             }
-            let e = evaluate(p, &req, &motors[i], g.map(|g| &gearboxes[g]), s);
+            let e = evaluate_with(&demand, &req, &motors[i], g.map(|g| &gearboxes[g]), s);
             let c = Candidate::of(i, g, &e);
             if c.passed
                 && best

@@ -26,8 +26,8 @@ use exoforge_core::anthropometry::{BspModel, Sex};
 use exoforge_core::motion::Side;
 use exoforge_core::sizing::checks::{envelope_at, operating_points};
 use exoforge_core::sizing::{
-    mass_feedback, ratio_study, Candidate, Evaluation, JointProfile, LoopOutcome, RankBy,
-    RatioStudy, RatioStudyOptions, Settings,
+    mass_feedback, ratio_study, Candidate, Evaluation, JointProfile, LoopOutcome, MotorDemand,
+    RankBy, RatioStudy, RatioStudyOptions, Settings,
 };
 use exoforge_io::design_toml::DesignFile;
 use rayon::prelude::*;
@@ -294,11 +294,12 @@ pub fn run_design(
     let ratio_studies = with_design
         .iter()
         .map(|p| {
+            let demand = MotorDemand::of(p);
             parts
                 .motor_specs
                 .par_iter()
                 .filter(|m| m.needs_gearbox)
-                .map(|m| ratio_study(p, m, &settings, &options.ratio_study))
+                .map(|m| ratio_study(&demand, m, &settings, &options.ratio_study))
                 .collect()
         })
         .collect();
