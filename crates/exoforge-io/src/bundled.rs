@@ -339,15 +339,24 @@ fn force(table: &CsvTable, prefix: &str) -> Result<ForceTrack, TableError> {
 }
 
 impl WinterAppendixA {
-    /// Reads the bundled tables.
+    /// Reads the bundled tables: parsed once per process (the web page and populations ask
+    /// for them on every study), a copy returned.
     pub fn load() -> Result<Self, TableError> {
-        Self::parse(
-            WINTER_A1.text,
-            WINTER_A2.text,
-            WINTER_A3.text,
-            WINTER_A4.text,
-            WINTER_A5.text,
-        )
+        static PARSED: std::sync::OnceLock<Option<WinterAppendixA>> = std::sync::OnceLock::new();
+        let parse = || {
+            Self::parse(
+                WINTER_A1.text,
+                WINTER_A2.text,
+                WINTER_A3.text,
+                WINTER_A4.text,
+                WINTER_A5.text,
+            )
+        };
+        match PARSED.get_or_init(|| parse().ok()) {
+            Some(w) => Ok(w.clone()),
+            // Not reached with the tested bundled files; parsing again gives the typed error.
+            None => parse(),
+        }
     }
 
     /// Reads Tables A.1–A.5 from CSV texts laid out as the bundled files. Checks that every
