@@ -286,3 +286,56 @@ fn safety_layer_stops_on_jam_watchdog_range_and_torque_and_says_why() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The reduced forward dynamics (CRBA on the RNEA's transforms, sparse TᵀHT, Cholesky) equal
+/// the dense M_r⁻¹(τ_r − Tᵀ(C q̇ + G)) with M_r = TᵀHT from the core's CRBA, with the
+/// parallelogram and without it (T = I, against the core's forward dynamics), at several states.
+#[test]
+fn reduced_forward_dynamics_equals_the_dense_formula_and_the_core() {
+    use exoforge_core::dynamics::{forward_dynamics, nonlinear_effects};
+    use exoforge_core::workspace::Workspace;
+    let scenario = example().build(false).unwrap();
+    let (model, reduction) = (scenario.simulator.model(), scenario.simulator.reduction());
+    let identity = StateReduction::identity(model);
+    let t = reduction.matrix();
+    let mut worst = 0.0f64;
+    for k in 0..5 {
+        let x = k as f64;
+        let q_r = [0.3 * x - 0.4, 0.9 - 0.2 * x, 0.5 * (x - 2.0), 0.2 + 0.4 * x];
+        let qd_r = [1.5 - x, 0.7 * x, -2.0 + x, 3.0 - 0.5 * x];
+        let tau_r = [2.0, -1.0 + x, 0.5 * x, -3.0];
+        let mut rw = ReducedWorkspace::new(model, reduction);
+        let mut qdd = [0.0; 4];
+        reduction
+            .forward_dynamics(model, &mut rw, &q_r, &qd_r, &tau_r, &mut qdd)
+            .unwrap();
+        let m_r = reduction.mass_matrix(model, &mut rw, &q_r);
+        let q = &t * nalgebra::DVector::from_column_slice(&q_r);
+        let qd = &t * nalgebra::DVector::from_column_slice(&qd_r);
+        let mut ws = Workspace::new(model);
+        let bias = nalgebra::DVector::from_column_slice(nonlinear_effects(
+            model,
+            &mut ws,
+            q.as_slice(),
+            qd.as_slice(),
+        ));
+        let rhs = nalgebra::DVector::from_column_slice(&tau_r) - t.transpose() * bias;
+        let dense = m_r.cholesky().unwrap().solve(&rhs);
+        for i in 0..4 {
+            worst = worst.max((qdd[i] - dense[i]).abs() / dense.amax());
+        }
+        // T = I: the six tree joints against the core's forward dynamics.
+        let tau: Vec<f64> = (0..6).map(|i| 0.3 * (i as f64) - x).collect();
+        let mut rw = ReducedWorkspace::new(model, &identity);
+        let mut ours = [0.0; 6];
+        identity
+            .forward_dynamics(model, &mut rw, q.as_slice(), qd.as_slice(), &tau, &mut ours)
+            .unwrap();
+        let core = forward_dynamics(model, &mut ws, q.as_slice(), qd.as_slice(), &tau, &[]).unwrap();
+        let scale = core.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for i in 0..6 {
+            worst = worst.max((ours[i] - core[i]).abs() / scale);
+        }
+    }
+    assert!(worst < 1e-12, "relative difference {worst:e}");
+}

@@ -208,6 +208,16 @@ struct Coefficients {
     inv_inertia: f64,
     /// 1/ω_s.
     inv_smoothing: f64,
+    /// Hydraulic: 4βQ_r/V, 4βD/V, 4βC_L/V (ṗ = kq·Q/Q_r − kd θ̇ − kl p), 1/(1 − δ).
+    kq: f64,
+    kd: f64,
+    kl: f64,
+    inv_open_span: f64,
+    /// Spring and motor side over J_m: k/J_m, c/J_m, D/J_m, (b_m + c)/J_m.
+    k_j: f64,
+    c_j: f64,
+    d_j: f64,
+    b_j: f64,
 }
 
 impl Actuator {
@@ -215,9 +225,10 @@ impl Actuator {
         let mut c = Coefficients::default();
         match &drive {
             Drive::SeaHydraulic {
+                spring,
                 motor_inertia_kgm2,
+                motor_damping_nms_per_rad,
                 hydraulic: h,
-                ..
             } => {
                 let wv = 2.0 * PI * h.valve_bandwidth_hz;
                 c.w2 = wv * wv;
@@ -226,6 +237,14 @@ impl Actuator {
                 c.kp = 4.0 * h.bulk_modulus_pa / h.volume_m3;
                 c.inv_supply = 1.0 / h.supply_pressure_pa;
                 c.inv_inertia = 1.0 / motor_inertia_kgm2;
+                c.kq = c.kp * h.rated_flow_m3_per_s;
+                c.kd = c.kp * h.displacement_m3_per_rad;
+                c.kl = c.kp * h.leakage_m3_per_s_per_pa;
+                c.inv_open_span = 1.0 / (1.0 - h.overlap);
+                c.k_j = spring.stiffness_nm_per_rad * c.inv_inertia;
+                c.c_j = spring.damping_nms_per_rad * c.inv_inertia;
+                c.d_j = h.displacement_m3_per_rad * c.inv_inertia;
+                c.b_j = (motor_damping_nms_per_rad + spring.damping_nms_per_rad) * c.inv_inertia;
             }
             Drive::SeaElectric { electric: e, .. } | Drive::Stiff { electric: e } => {
                 c.w2 = 2.0 * PI * e.current_loop_bandwidth_hz;
@@ -311,48 +330,8 @@ impl Actuator {
     ) -> ActuatorState {
         let c = &self.c;
         match &self.drive {
-            Drive::SeaHydraulic {
-                spring,
-                motor_damping_nms_per_rad,
-                hydraulic: h,
-                ..
-            } => {
-                let un = (u * c.inv_full_scale).clamp(-1.0, 1.0);
-                let (xv, vv, p, theta, omega) = (x[0], x[1], x[2], x[3], x[4]);
-                let mut av = c.w2 * (un - xv) - c.two_zeta_w * vv;
-                // Spool on its end stop: it cannot move further out.
-                let mut vv_eff = vv;
-                if (xv >= 1.0 && vv >= 0.0) || (xv <= -1.0 && vv <= 0.0) {
-                    vv_eff = 0.0;
-                    if (xv >= 1.0 && av > 0.0) || (xv <= -1.0 && av < 0.0) {
-                        av = 0.0;
-                    }
-                }
-                let open = h.opening(xv);
-                let flow = match h.orifice {
-                    Orifice::Linear => h.rated_flow_m3_per_s * open,
-                    Orifice::SquareRoot => {
-                        let drop = 1.0 - open.signum() * p * c.inv_supply;
-                        h.rated_flow_m3_per_s * open * drop.max(0.0).sqrt()
-                    }
-                };
-                let omega = if seized { 0.0 } else { omega };
-                let mut pd = c.kp
-                    * (flow - h.displacement_m3_per_rad * omega - h.leakage_m3_per_s_per_pa * p);
-                if (p >= h.max_pressure_pa && pd > 0.0) || (p <= -h.max_pressure_pa && pd < 0.0) {
-                    pd = 0.0;
-                }
-                let spring_torque = spring.stiffness_nm_per_rad * (theta - q)
-                    + spring.damping_nms_per_rad * (omega - qd);
-                let accel = (h.displacement_m3_per_rad * p
-                    - motor_damping_nms_per_rad * omega
-                    - spring_torque)
-                    * c.inv_inertia;
-                if seized {
-                    [vv_eff, av, pd, 0.0, 0.0]
-                } else {
-                    [vv_eff, av, pd, omega, accel]
-                }
+            Drive::SeaHydraulic { hydraulic: h, .. } => {
+                self.hydraulic_derivative(h, x, u, q, qd, seized)
             }
             Drive::SeaElectric {
                 spring,
@@ -380,6 +359,57 @@ impl Actuator {
                 [c.w2 * (cmd - x[0]), 0.0, 0.0, 0.0, 0.0]
             }
         }
+    }
+
+    /// [`Actuator::derivative`] of the hydraulic SEA.
+    #[inline(always)]
+    fn hydraulic_derivative(
+        &self,
+        h: &Hydraulic,
+        x: &ActuatorState,
+        u: f64,
+        q: f64,
+        qd: f64,
+        seized: bool,
+    ) -> ActuatorState {
+        let c = &self.c;
+            let un = (u * c.inv_full_scale).clamp(-1.0, 1.0);
+            let (xv, vv, p, theta, omega) = (x[0], x[1], x[2], x[3], x[4]);
+            let mut av = c.w2 * (un - xv) - c.two_zeta_w * vv;
+            // Spool on its end stop: it cannot move further out.
+            let mut vv_eff = vv;
+            if (xv >= 1.0 && vv >= 0.0) || (xv <= -1.0 && vv <= 0.0) {
+                vv_eff = 0.0;
+                if (xv >= 1.0 && av > 0.0) || (xv <= -1.0 && av < 0.0) {
+                    av = 0.0;
+                }
+            }
+            // Metering opening (Hydraulic::opening) and Q/Q_r.
+            let open = if h.overlap > 0.0 {
+                (xv.abs() - h.overlap).max(0.0) * c.inv_open_span
+            } else {
+                xv.abs()
+            };
+            let open = open.copysign(xv);
+            let flow = match h.orifice {
+                Orifice::Linear => open,
+                Orifice::SquareRoot => {
+                    let drop = 1.0 - open.signum() * p * c.inv_supply;
+                    open * drop.max(0.0).sqrt()
+                }
+            };
+            let omega = if seized { 0.0 } else { omega };
+            let mut pd = c.kq * flow - c.kd * omega - c.kl * p;
+            if (p >= h.max_pressure_pa && pd > 0.0) || (p <= -h.max_pressure_pa && pd < 0.0) {
+                pd = 0.0;
+            }
+            // (D p − b_m θ̇ − k(θ − q) − c(θ̇ − q̇))/J_m.
+            let accel = c.d_j * p - c.b_j * omega - c.k_j * (theta - q) + c.c_j * qd;
+            if seized {
+                [vv_eff, av, pd, 0.0, 0.0]
+            } else {
+                [vv_eff, av, pd, omega, accel]
+            }
     }
 
     /// Keeps the state inside its physical bounds after an integration step (spool end stops,
@@ -410,6 +440,29 @@ impl Actuator {
         h: f64,
         seized: bool,
     ) {
+        match &self.drive {
+            Drive::SeaHydraulic { hydraulic, .. } => {
+                self.rk4_with(x, path, s0, h, seized, |y, q, qd| {
+                    self.hydraulic_derivative(hydraulic, y, u, q, qd, seized)
+                })
+            }
+            _ => self.rk4_with(x, path, s0, h, seized, |y, q, qd| {
+                self.derivative(y, u, q, qd, seized)
+            }),
+        }
+    }
+
+    /// [`Actuator::rk4_step`] with the derivative `f(x, q, q̇)` (the drive resolved once).
+    #[inline(always)]
+    fn rk4_with(
+        &self,
+        x: &mut ActuatorState,
+        path: (f64, f64, f64),
+        s0: f64,
+        h: f64,
+        seized: bool,
+        f: impl Fn(&ActuatorState, f64, f64) -> ActuatorState,
+    ) {
         let (q0, qd0, a) = path;
         let at = |s: f64| (q0 + qd0 * s + 0.5 * a * s * s, qd0 + a * s);
         let add = |x: &ActuatorState, k: &ActuatorState, f: f64| {
@@ -422,10 +475,10 @@ impl Actuator {
         let (q1, v1) = at(s0);
         let (qm, vm) = at(s0 + 0.5 * h);
         let (qe, ve) = at(s0 + h);
-        let k1 = self.derivative(x, u, q1, v1, seized);
-        let k2 = self.derivative(&add(x, &k1, 0.5 * h), u, qm, vm, seized);
-        let k3 = self.derivative(&add(x, &k2, 0.5 * h), u, qm, vm, seized);
-        let k4 = self.derivative(&add(x, &k3, h), u, qe, ve, seized);
+        let k1 = f(x, q1, v1);
+        let k2 = f(&add(x, &k1, 0.5 * h), qm, vm);
+        let k3 = f(&add(x, &k2, 0.5 * h), qm, vm);
+        let k4 = f(&add(x, &k3, h), qe, ve);
         for i in 0..STATE_LEN {
             x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }

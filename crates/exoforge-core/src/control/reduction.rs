@@ -60,6 +60,9 @@ pub struct StateReduction {
     names: Vec<String>,
     /// Nonzeros of T: (row = tree joint, column = reduced coordinate, value).
     entries: Vec<(usize, usize, f64)>,
+    /// The products of M_r = TᵀHT's lower triangle: (r·m + s, i + j·n, T_ir·T_js) for s ≤ r
+    /// (H column-major).
+    mass_terms: Vec<(usize, usize, f64)>,
     offset: Vec<f64>,
     identity: bool,
 }
@@ -73,9 +76,11 @@ impl StateReduction {
             independent: (0..n).collect(),
             names: model.joint_names().map(str::to_string).collect(),
             entries: (0..n).map(|i| (i, i, 1.0)).collect(),
+            mass_terms: Vec::new(),
             offset: vec![0.0; n],
             identity: true,
         }
+        .with_mass_terms()
     }
 
     pub fn new(model: &Model, dependent: &[DependentJoint]) -> Result<Self, ReductionError> {
@@ -149,9 +154,26 @@ impl StateReduction {
             names: independent.iter().map(|&i| names[i].to_string()).collect(),
             independent,
             entries,
+            mass_terms: Vec::new(),
             offset,
             identity: false,
-        })
+        }
+        .with_mass_terms())
+    }
+
+    fn with_mass_terms(mut self) -> Self {
+        let (n, m) = (self.n, self.reduced_dof());
+        self.mass_terms = self
+            .entries
+            .iter()
+            .flat_map(|&(i, r, a)| {
+                self.entries
+                    .iter()
+                    .filter(move |&&(_, s, _)| s <= r)
+                    .map(move |&(j, s, b)| (r * m + s, i + j * n, a * b))
+            })
+            .collect();
+        self
     }
 
     /// Number of tree joints n.
@@ -250,9 +272,10 @@ impl ReducedWorkspace {
 }
 
 impl StateReduction {
-    /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r`. With T = I this is the core's
-    /// [`forward_dynamics`]; otherwise M = CRBA(q), C q̇ + G = RNEA(q, q̇, 0), the products with
-    /// the sparse T, and an in-place Cholesky factorisation of the m×m M_r.
+    /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r` (with T = I, q̈ = H⁻¹(τ − Cq̇ − G)):
+    /// C q̇ + G = RNEA(q, q̇, 0), H by the CRBA on the RNEA's joint transforms
+    /// ([`mass_matrix_on_rnea_transforms`]), the products with the sparse T, and an in-place
+    /// Cholesky factorisation of the m×m M_r.
     pub fn forward_dynamics(
         &self,
         model: &Model,
@@ -262,7 +285,7 @@ impl StateReduction {
         tau_r: &[f64],
         qdd_r: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        if self.identity {
+        if self.identity && model.is_planar() {
             let qdd = forward_dynamics(model, &mut rw.ws, q_r, qd_r, tau_r, &[])?;
             qdd_r.copy_from_slice(qdd);
             return Ok(());
@@ -270,9 +293,15 @@ impl StateReduction {
         let m = self.reduced_dof();
         self.expand(q_r, &mut rw.q);
         self.expand_velocity(qd_r, &mut rw.qd);
-        if let Some(index) = rw.q.iter().chain(&rw.qd).position(|v| !v.is_finite()) {
+        if let Some(index) = rw
+            .q
+            .iter()
+            .chain(&rw.qd)
+            .chain(tau_r)
+            .position(|v| !v.is_finite())
+        {
             return Err(DynamicsError::NonFinite {
-                what: "reduced state",
+                what: "reduced state or torque",
                 index: index % self.n,
                 value: f64::NAN,
             });
@@ -280,14 +309,15 @@ impl StateReduction {
         let bias = nonlinear_effects(model, &mut rw.ws, &rw.q, &rw.qd);
         rw.tau.copy_from_slice(bias);
         self.project(&rw.tau, &mut rw.bias_r);
-        let h = crba(model, &mut rw.ws, &rw.q);
+        let h = if model.is_planar() {
+            crba(model, &mut rw.ws, &rw.q)
+        } else {
+            mass_matrix_on_rnea_transforms(model, &mut rw.ws)
+        };
+        let h = h.as_slice();
         rw.mass_r.fill(0.0);
-        for &(i, r, a) in &self.entries {
-            for &(j, s, b) in &self.entries {
-                if s <= r {
-                    rw.mass_r[r * m + s] += a * b * h[(i, j)];
-                }
-            }
+        for &(rs, ij, ab) in &self.mass_terms {
+            rw.mass_r[rs] += ab * h[ij];
         }
         for (k, out) in qdd_r.iter_mut().enumerate() {
             *out = tau_r[k] - rw.bias_r[k];
@@ -335,6 +365,41 @@ impl StateReduction {
         let t = self.matrix();
         t.transpose() * h * t
     }
+}
+
+/// H(q) by the composite-rigid-body algorithm (RBDA Table 6.2, as [`crba`]) on the joint
+/// transforms ⁱX_λ(q) that the 3D RNEA (here [`nonlinear_effects`] at the same q, without
+/// external forces) leaves in the workspace: one set of transforms and sin/cos per forward
+/// dynamics instead of two. `tests/control_sim.rs` checks it against [`crba`].
+fn mass_matrix_on_rnea_transforms<'w>(
+    model: &Model,
+    ws: &'w mut Workspace,
+) -> &'w nalgebra::DMatrix<f64> {
+    let bodies = model.bodies();
+    for (i, body) in bodies.iter().enumerate() {
+        ws.composite[i] = body.inertia;
+    }
+    ws.mass_matrix.fill(0.0);
+    for i in (0..bodies.len()).rev() {
+        if let Some(p) = bodies[i].parent {
+            let c = ws.composite[i].transformed_to_parent(&ws.x_parent[i]);
+            ws.composite[p] += c;
+        }
+    }
+    for i in 0..bodies.len() {
+        let s = bodies[i].joint.motion_subspace();
+        let mut f = ws.composite[i].mul_motion(&s);
+        ws.mass_matrix[(i, i)] = s.dot(&f) + bodies[i].joint.armature;
+        let mut j = i;
+        while let Some(p) = bodies[j].parent {
+            f = ws.x_parent[j].inv_apply_force(&f);
+            j = p;
+            let hij = bodies[j].joint.motion_subspace().dot(&f);
+            ws.mass_matrix[(i, j)] = hij;
+            ws.mass_matrix[(j, i)] = hij;
+        }
+    }
+    &ws.mass_matrix
 }
 
 /// Solves M x = b in place for symmetric positive-definite M (lower triangle used, row-major

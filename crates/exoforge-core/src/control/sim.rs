@@ -285,8 +285,9 @@ pub struct SimState {
     seized: Vec<bool>,
     stalled: bool,
     frozen: bool,
-    /// 1 between the two halves of a two-sample multibody step.
-    half: u8,
+    /// Index of the current sample within a multibody step that spans several (0 at a step's
+    /// start).
+    phase: u8,
     q_meas: Vec<f64>,
     gravity: Vec<f64>,
     rw: ReducedWorkspace,
@@ -322,9 +323,9 @@ impl CommandDelay {
     pub(crate) fn push(&mut self, u: f64) -> f64 {
         let n = self.buffer.len();
         self.buffer[self.head] = u;
-        self.head = (self.head + 1) % n;
+        self.head = if self.head + 1 == n { 0 } else { self.head + 1 };
         let older = self.buffer[self.head];
-        let newer = self.buffer[(self.head + 1) % n];
+        let newer = self.buffer[if self.head + 1 == n { 0 } else { self.head + 1 }];
         if self.fraction > 0.0 {
             newer + self.fraction * (older - newer)
         } else {
@@ -371,6 +372,12 @@ impl SplitMix64 {
     }
 }
 
+/// Largest ω·H of the multibody RK4 step, ω = √(k/M_ii) the stiffest joint-side mode. The
+/// bound is set by the coupling to the actuators, which see the joint along a quadratic path
+/// over the step (error q⃛s³/6), not by RK4 itself: on the bundled example (ideal sensors) a
+/// 4 ms step (ω·H = 0.46) moved Table V's tracking errors by up to 3 mrad against a 0.25 ms
+/// reference, the 2 ms step (0.23) by 0.15 mrad (`tests/control_integration.rs`).
+pub const MULTIBODY_STEP_LIMIT: f64 = 0.3;
 /// Most multibody steps per controller sample (a stiffer joint-side mode is refused).
 pub const MAX_MULTIBODY_STEPS: usize = 1000;
 /// Most actuator sub-steps per multibody step (a stiffer actuator is refused).
@@ -495,24 +502,28 @@ impl Simulator {
             }
         }
         // One multibody step over two controller samples when the joint-side modes allow it
-        // (ω·2T_c ≤ 0.3), else n_mb steps per sample.
+        // (ω·H ≤ MULTIBODY_STEP_LIMIT), else n_mb steps per sample.
         let (n_mb, span) = if multibody_steps > 0 {
             (multibody_steps, 1)
-        } else if fastest_joint * 2.0 * period_s <= 0.3 {
-            (1, 2)
+        } else if let Some(span) = [2, 1]
+            .into_iter()
+            .find(|&s| fastest_joint * s as f64 * period_s <= MULTIBODY_STEP_LIMIT)
+        {
+            (1, span)
         } else {
-            let n = bounded_count(fastest_joint * period_s / 0.3, MAX_MULTIBODY_STEPS).ok_or_else(
-                || ControlError::Stiff {
+            let needed = fastest_joint * period_s / MULTIBODY_STEP_LIMIT;
+            let n = bounded_count(needed, MAX_MULTIBODY_STEPS).ok_or_else(|| {
+                ControlError::Stiff {
                     what: "multibody".into(),
                     mode_rad_per_s: fastest_joint,
                     step_s: period_s,
-                    needed: fastest_joint * period_s / 0.3,
+                    needed,
                     allowed: MAX_MULTIBODY_STEPS,
                     inputs: "the spring stiffness (or a stiff drive's friction slope) against the \
                              joint's inertia M_ii: ω = √(k/M_ii), and control.rate_Hz"
                         .into(),
-                },
-            )?;
+                }
+            })?;
             (n, 1)
         };
         if n_mb > MAX_MULTIBODY_STEPS {
@@ -539,9 +550,8 @@ impl Simulator {
         } else {
             actuator_substeps_for(fastest_actuator, h_mb, fastest_name)?
         };
-        if n_sub % 2 == 1 {
-            n_sub += 1;
-        }
+        // Even (the stage-2/3 state at H/2) and a whole number per spanned sample.
+        n_sub = n_sub.div_ceil(2) * 2;
         let h_sub = h_mb / n_sub as f64;
         let delay_substeps = joints
             .iter()
@@ -636,7 +646,7 @@ impl Simulator {
             seized: vec![false; na],
             stalled: false,
             frozen: false,
-            half: 0,
+            phase: 0,
             q_meas: vec![0.0; m],
             gravity: vec![0.0; m],
             rw: ReducedWorkspace::new(&self.model, &self.reduction),
@@ -683,7 +693,7 @@ impl Simulator {
         st.trip = None;
         st.stalled = false;
         st.frozen = false;
-        st.half = 0;
+        st.phase = 0;
         st.last_heartbeat_s = 0.0;
         st.q.copy_from_slice(q0);
         st.qd.fill(0.0);
@@ -930,31 +940,29 @@ impl Simulator {
     }
 
     /// Advances the plant by one controller sample: a whole multibody step (span 1), or the
-    /// first or second half of one (span 2; after the first half the state holds the
-    /// prediction q_n + q̇_n T + ½q̈_n T², q̇_n + q̈_n T, which the next sample's sensors read).
+    /// k-th of the `span` samples one step covers (before the last, the state holds the
+    /// prediction q_n + q̇_n s + ½q̈_n s², q̇_n + q̈_n s at s = (k + 1)T_c, which the next
+    /// sample's sensors read).
     fn plant_advance(&self, st: &mut SimState) -> Result<(), crate::dynamics::DynamicsError> {
         let h = self.multibody_step_s();
-        if self.span == 1 {
+        let k = st.phase as usize;
+        let per_sample = self.n_sub / self.span;
+        if k == 0 {
             self.stage_one(st)?;
-            self.integrate_actuators(st, h, 0, self.n_sub);
+        }
+        self.integrate_actuators(st, h, k * per_sample, (k + 1) * per_sample);
+        if k + 1 == self.span {
+            st.phase = 0;
             return self.finish_step(st, h);
         }
-        if st.half == 0 {
-            self.stage_one(st)?;
-            self.integrate_actuators(st, h, 0, self.n_sub / 2);
-            let t = 0.5 * h;
-            let rk = &st.rk;
-            for k in 0..st.q.len() {
-                st.q[k] = rk.q0[k] + t * rk.qd0[k] + 0.5 * t * t * rk.a[0][k];
-                st.qd[k] = rk.qd0[k] + t * rk.a[0][k];
-            }
-            st.half = 1;
-            Ok(())
-        } else {
-            self.integrate_actuators(st, h, self.n_sub / 2, self.n_sub);
-            st.half = 0;
-            self.finish_step(st, h)
+        let t = (k + 1) as f64 * self.period_s;
+        let rk = &st.rk;
+        for c in 0..st.q.len() {
+            st.q[c] = rk.q0[c] + t * rk.qd0[c] + 0.5 * t * t * rk.a[0][c];
+            st.qd[c] = rk.qd0[c] + t * rk.a[0][c];
         }
+        st.phase += 1;
+        Ok(())
     }
 
     /// RK4 stage 1 at the start of a multibody step: q̈_n with the actuator states at t_n.
@@ -989,22 +997,22 @@ impl Simulator {
             ..
         } = st;
         let hs = h / self.n_sub as f64;
-        for (j, joint) in self.joints.iter().enumerate() {
-            let c = joint.coordinate;
-            let path = (rk.q0[c], rk.qd0[c], rk.a[0][c]);
-            let x = &mut act[j];
-            for s in from..to {
+        // Sub-step outer, joint inner: the joints' independent RK4 chains interleave.
+        for s in from..to {
+            for (j, joint) in self.joints.iter().enumerate() {
+                let c = joint.coordinate;
+                let path = (rk.q0[c], rk.qd0[c], rk.a[0][c]);
                 let u = command_delay[j].push(command[j]);
                 joint
                     .actuator
-                    .rk4_step(x, u, path, s as f64 * hs, hs, seized[j]);
-                if 2 * (s + 1) == self.n_sub {
-                    rk.mid[j] = *x;
-                }
+                    .rk4_step(&mut act[j], u, path, s as f64 * hs, hs, seized[j]);
             }
-            if to == self.n_sub {
-                rk.end[j] = *x;
+            if 2 * (s + 1) == self.n_sub {
+                rk.mid.copy_from_slice(act);
             }
+        }
+        if to == self.n_sub {
+            rk.end.copy_from_slice(act);
         }
     }
 
