@@ -375,7 +375,11 @@ impl DelayLine {
 
     #[inline]
     pub fn push(&mut self, x: f64) {
-        self.head = (self.head + 1) % self.buffer.len();
+        self.head = if self.head + 1 == self.buffer.len() {
+            0
+        } else {
+            self.head + 1
+        };
         self.buffer[self.head] = x;
     }
 
@@ -387,7 +391,11 @@ impl DelayLine {
         let d = d.clamp(0.0, (n - 2) as f64);
         let whole = d.floor() as usize;
         let frac = d - whole as f64;
-        let at = |k: usize| self.buffer[(self.head + n - k) % n];
+        // k ≤ n − 1: the index wraps at most once.
+        let at = |k: usize| {
+            let i = self.head + n - k;
+            self.buffer[if i >= n { i - n } else { i }]
+        };
         if frac == 0.0 {
             at(whole)
         } else {
