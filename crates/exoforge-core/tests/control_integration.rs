@@ -78,7 +78,13 @@ fn automatic_steps_agree_with_a_finer_reference() {
     // (the elbow's ringing after the flexion move, 100.6 vs 93.4 mrad; 0.9 mrad elsewhere).
     // Most of it is the 0.5 ms actuator sub-step (|λ|h ≈ 1): at 0.25 ms the elbow's tracking
     // error comes within 0.15 mrad of the reference.
-    assert!(tracking < 0.6e-3, "tracking error differs by {tracking:e} rad");
+    assert!(
+        tracking < 0.6e-3,
+        "tracking error differs by {tracking:e} rad"
+    );
     assert!(overshoot < 0.2, "overshoot differs by {overshoot} %-points");
-    assert!(coupling < 10e-3, "coupling error differs by {coupling:e} rad");
+    assert!(
+        coupling < 10e-3,
+        "coupling error differs by {coupling:e} rad"
+    );
 }

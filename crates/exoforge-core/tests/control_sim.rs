@@ -331,7 +331,8 @@ fn reduced_forward_dynamics_equals_the_dense_formula_and_the_core() {
         identity
             .forward_dynamics(model, &mut rw, q.as_slice(), qd.as_slice(), &tau, &mut ours)
             .unwrap();
-        let core = forward_dynamics(model, &mut ws, q.as_slice(), qd.as_slice(), &tau, &[]).unwrap();
+        let core =
+            forward_dynamics(model, &mut ws, q.as_slice(), qd.as_slice(), &tau, &[]).unwrap();
         let scale = core.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         for i in 0..6 {
             worst = worst.max((ours[i] - core[i]).abs() / scale);

@@ -373,43 +373,43 @@ impl Actuator {
         seized: bool,
     ) -> ActuatorState {
         let c = &self.c;
-            let un = (u * c.inv_full_scale).clamp(-1.0, 1.0);
-            let (xv, vv, p, theta, omega) = (x[0], x[1], x[2], x[3], x[4]);
-            let mut av = c.w2 * (un - xv) - c.two_zeta_w * vv;
-            // Spool on its end stop: it cannot move further out.
-            let mut vv_eff = vv;
-            if (xv >= 1.0 && vv >= 0.0) || (xv <= -1.0 && vv <= 0.0) {
-                vv_eff = 0.0;
-                if (xv >= 1.0 && av > 0.0) || (xv <= -1.0 && av < 0.0) {
-                    av = 0.0;
-                }
+        let un = (u * c.inv_full_scale).clamp(-1.0, 1.0);
+        let (xv, vv, p, theta, omega) = (x[0], x[1], x[2], x[3], x[4]);
+        let mut av = c.w2 * (un - xv) - c.two_zeta_w * vv;
+        // Spool on its end stop: it cannot move further out.
+        let mut vv_eff = vv;
+        if (xv >= 1.0 && vv >= 0.0) || (xv <= -1.0 && vv <= 0.0) {
+            vv_eff = 0.0;
+            if (xv >= 1.0 && av > 0.0) || (xv <= -1.0 && av < 0.0) {
+                av = 0.0;
             }
-            // Metering opening (Hydraulic::opening) and Q/Q_r.
-            let open = if h.overlap > 0.0 {
-                (xv.abs() - h.overlap).max(0.0) * c.inv_open_span
-            } else {
-                xv.abs()
-            };
-            let open = open.copysign(xv);
-            let flow = match h.orifice {
-                Orifice::Linear => open,
-                Orifice::SquareRoot => {
-                    let drop = 1.0 - open.signum() * p * c.inv_supply;
-                    open * drop.max(0.0).sqrt()
-                }
-            };
-            let omega = if seized { 0.0 } else { omega };
-            let mut pd = c.kq * flow - c.kd * omega - c.kl * p;
-            if (p >= h.max_pressure_pa && pd > 0.0) || (p <= -h.max_pressure_pa && pd < 0.0) {
-                pd = 0.0;
+        }
+        // Metering opening (Hydraulic::opening) and Q/Q_r.
+        let open = if h.overlap > 0.0 {
+            (xv.abs() - h.overlap).max(0.0) * c.inv_open_span
+        } else {
+            xv.abs()
+        };
+        let open = open.copysign(xv);
+        let flow = match h.orifice {
+            Orifice::Linear => open,
+            Orifice::SquareRoot => {
+                let drop = 1.0 - open.signum() * p * c.inv_supply;
+                open * drop.max(0.0).sqrt()
             }
-            // (D p − b_m θ̇ − k(θ − q) − c(θ̇ − q̇))/J_m.
-            let accel = c.d_j * p - c.b_j * omega - c.k_j * (theta - q) + c.c_j * qd;
-            if seized {
-                [vv_eff, av, pd, 0.0, 0.0]
-            } else {
-                [vv_eff, av, pd, omega, accel]
-            }
+        };
+        let omega = if seized { 0.0 } else { omega };
+        let mut pd = c.kq * flow - c.kd * omega - c.kl * p;
+        if (p >= h.max_pressure_pa && pd > 0.0) || (p <= -h.max_pressure_pa && pd < 0.0) {
+            pd = 0.0;
+        }
+        // (D p − b_m θ̇ − k(θ − q) − c(θ̇ − q̇))/J_m.
+        let accel = c.d_j * p - c.b_j * omega - c.k_j * (theta - q) + c.c_j * qd;
+        if seized {
+            [vv_eff, av, pd, 0.0, 0.0]
+        } else {
+            [vv_eff, av, pd, omega, accel]
+        }
     }
 
     /// Keeps the state inside its physical bounds after an integration step (spool end stops,

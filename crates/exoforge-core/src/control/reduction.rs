@@ -15,7 +15,7 @@
 //! four-bar is not linear, which is why the paper measures two extra angles to split its elbow
 //! mechanism into linear parts). Tᵀ preserves energy: ½q̇ᵀMq̇ = ½q̇_rᵀM_r q̇_r.
 
-use crate::dynamics::{crba, forward_dynamics, gravity_torques, nonlinear_effects, DynamicsError};
+use crate::dynamics::{crba, gravity_torques, nonlinear_effects, DynamicsError};
 use crate::model::Model;
 use crate::workspace::Workspace;
 
@@ -272,7 +272,8 @@ impl ReducedWorkspace {
 }
 
 impl StateReduction {
-    /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r` (with T = I, q̈ = H⁻¹(τ − Cq̇ − G)):
+    /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r` (with T = I, q̈ = H⁻¹(τ − Cq̇ − G), the
+    /// core's [`crate::dynamics::forward_dynamics`]):
     /// C q̇ + G = RNEA(q, q̇, 0), H by the CRBA on the RNEA's joint transforms
     /// ([`mass_matrix_on_rnea_transforms`]), the products with the sparse T, and an in-place
     /// Cholesky factorisation of the m×m M_r.
@@ -285,20 +286,14 @@ impl StateReduction {
         tau_r: &[f64],
         qdd_r: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        if self.identity && model.is_planar() {
-            let qdd = forward_dynamics(model, &mut rw.ws, q_r, qd_r, tau_r, &[])?;
-            qdd_r.copy_from_slice(qdd);
-            return Ok(());
-        }
         let m = self.reduced_dof();
         self.expand(q_r, &mut rw.q);
         self.expand_velocity(qd_r, &mut rw.qd);
-        if let Some(index) = rw
-            .q
-            .iter()
-            .chain(&rw.qd)
-            .chain(tau_r)
-            .position(|v| !v.is_finite())
+        if let Some(index) =
+            rw.q.iter()
+                .chain(&rw.qd)
+                .chain(tau_r)
+                .position(|v| !v.is_finite())
         {
             return Err(DynamicsError::NonFinite {
                 what: "reduced state or torque",
@@ -322,12 +317,12 @@ impl StateReduction {
         for (k, out) in qdd_r.iter_mut().enumerate() {
             *out = tau_r[k] - rw.bias_r[k];
         }
-        cholesky_solve(&mut rw.mass_r, m, qdd_r).map_err(|pivot| {
-            DynamicsError::SingularMassMatrix {
-                joint: self.names[pivot.0].clone(),
-                pivot: pivot.1,
-            }
-        })
+        cholesky_factor(&mut rw.mass_r, m).map_err(|pivot| DynamicsError::SingularMassMatrix {
+            joint: self.names[pivot.0].clone(),
+            pivot: pivot.1,
+        })?;
+        cholesky_substitute(&rw.mass_r, m, qdd_r);
+        Ok(())
     }
 
     /// G_r(q_r) = Tᵀ G(T q_r + q₀) into `g_r`.
@@ -402,9 +397,9 @@ fn mass_matrix_on_rnea_transforms<'w>(
     &ws.mass_matrix
 }
 
-/// Solves M x = b in place for symmetric positive-definite M (lower triangle used, row-major
-/// m×m, overwritten by its Cholesky factor). Err((index, pivot)) if not positive definite.
-fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> Result<(), (usize, f64)> {
+/// Factors symmetric positive-definite M = LLᵀ in place (lower triangle used, row-major m×m,
+/// overwritten by L). Err((index, pivot)) if not positive definite.
+fn cholesky_factor(a: &mut [f64], m: usize) -> Result<(), (usize, f64)> {
     let scale = (0..m).map(|i| a[i * m + i].abs()).fold(0.0, f64::max);
     for j in 0..m {
         let mut d = a[j * m + j];
@@ -424,6 +419,11 @@ fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> Result<(), (usize, 
             a[i * m + j] = v / d;
         }
     }
+    Ok(())
+}
+
+/// Solves LLᵀx = b in place with the factor of [`cholesky_factor`].
+fn cholesky_substitute(a: &[f64], m: usize, b: &mut [f64]) {
     for i in 0..m {
         let mut v = b[i];
         for k in 0..i {
@@ -438,5 +438,4 @@ fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> Result<(), (usize, 
         }
         b[i] = v / a[i * m + i];
     }
-    Ok(())
 }

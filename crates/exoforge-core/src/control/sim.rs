@@ -512,8 +512,8 @@ impl Simulator {
             (1, span)
         } else {
             let needed = fastest_joint * period_s / MULTIBODY_STEP_LIMIT;
-            let n = bounded_count(needed, MAX_MULTIBODY_STEPS).ok_or_else(|| {
-                ControlError::Stiff {
+            let n =
+                bounded_count(needed, MAX_MULTIBODY_STEPS).ok_or_else(|| ControlError::Stiff {
                     what: "multibody".into(),
                     mode_rad_per_s: fastest_joint,
                     step_s: period_s,
@@ -522,8 +522,7 @@ impl Simulator {
                     inputs: "the spring stiffness (or a stiff drive's friction slope) against the \
                              joint's inertia M_ii: ω = √(k/M_ii), and control.rate_Hz"
                         .into(),
-                }
-            })?;
+                })?;
             (n, 1)
         };
         if n_mb > MAX_MULTIBODY_STEPS {
