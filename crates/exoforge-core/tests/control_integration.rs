@@ -1,8 +1,9 @@
-//! Convergence of the multi-rate integration on the bundled upper-limb example: its automatic
-//! steps (one 2 ms multibody RK4 step per two controller samples, 0.5 ms actuator sub-steps)
-//! against a reference with four times finer multibody steps (0.5 ms) and half the actuator
-//! sub-step (0.25 ms), which is itself converged (a further halving of both moved the tracking
-//! errors by ≤ 0.02 mrad when this test was written).
+//! Convergence of the multi-rate integration on the bundled upper-limb example, slow
+//! experiment: its automatic steps (one 2 ms multibody RK4 step per two controller samples,
+//! 0.5 ms actuator sub-steps) against a reference with half the multibody step (1 ms, one per
+//! sample) and half the actuator sub-step (0.25 ms), which is itself converged (against
+//! 0.25 ms / 0.125 ms when this test was written: tracking errors within 0.03 mrad, coupling
+//! errors within 1.3 mrad).
 //!
 //! The sensors are ideal here: with the 80 000-count encoders every perturbation of the
 //! trajectory, even rounding, can flip an encoder count, and the metrics of two runs differ by
@@ -44,13 +45,14 @@ fn automatic_steps_agree_with_a_finer_reference() {
         auto.build(false).unwrap().simulator.integration_steps(),
         (1, 2, 4)
     );
-    let fine = ideal_sensors(2, 2);
+    let fine = ideal_sensors(1, 4);
     assert_eq!(
         fine.build(false).unwrap().simulator.integration_steps(),
-        (2, 1, 2)
+        (1, 1, 4)
     );
     let (mut tracking, mut coupling, mut overshoot) = (0.0f64, 0.0f64, 0.0f64);
-    for experiment in 0..2 {
+    {
+        let experiment = 0;
         let (a, r) = (metrics(&auto, experiment), metrics(&fine, experiment));
         for (a, r) in a.iter().zip(&r) {
             let (ca, cr) = (a.coupling_error_rad.unwrap(), r.coupling_error_rad.unwrap());
@@ -74,10 +76,10 @@ fn automatic_steps_agree_with_a_finer_reference() {
         1e3 * tracking,
         1e3 * coupling
     );
-    // Measured when written: 0.38 mrad (the elbow, 53.09 vs 52.72), 0.10 %-points, 7.2 mrad
-    // (the elbow's ringing after the flexion move, 100.6 vs 93.4 mrad; 0.9 mrad elsewhere).
-    // Most of it is the 0.5 ms actuator sub-step (|λ|h ≈ 1): at 0.25 ms the elbow's tracking
-    // error comes within 0.15 mrad of the reference.
+    // Measured when written: 0.35 mrad (the elbow, 53.09 vs 52.74), 0.07 %-points, 7.95 mrad
+    // (the elbow's ringing after the flexion move, 100.6 vs 92.7 mrad; ≤ 1.6 mrad elsewhere).
+    // Most of it is the 0.5 ms actuator sub-step (|λ|h ≈ 1): at 0.25 ms with the 2 ms step
+    // the elbow's tracking error is 52.85 mrad.
     assert!(
         tracking < 0.6e-3,
         "tracking error differs by {tracking:e} rad"

@@ -22,14 +22,15 @@
 //!
 //! The multibody part (slow: the joint-side spring modes of the LIMPACT are 5–10 Hz) is
 //! advanced by classical RK4 with step H: two controller samples when the stiffest joint-side
-//! mode ω = √(k/M_ii) allows ω·2T_c ≤ 0.3, else T_c/n_mb. The actuators (fast: valve 300 Hz,
+//! mode ω = √(k/M_ii) allows ω·2T_c ≤ 0.3 ([`MULTIBODY_STEP_LIMIT`]), else T_c/n_mb. The actuators (fast: valve 300 Hz,
 //! motor-side spring mode ≈ 300 Hz) are advanced by RK4 with n_sub sub-steps per H, chosen so
 //! that |λ|max h ≤ 1 ([`ACTUATOR_STEP_LIMIT`], [`Actuator::fastest_mode_rad_per_s`]). Over one
 //! multibody step the actuators see the joint moving along q(s) = q_n + q̇_n s + ½ q̈_n s²
 //! (q̈_n from the first RK4 stage); their states at H/2 and H supply the spring torques of RK4
 //! stages 2–4, each evaluated with that stage's own joint angle and velocity. When H spans two
 //! samples, the sample in the middle reads the joint from that quadratic path (its error,
-//! q⃛T_c³/6, is below 10⁻⁶ rad for the bundled example, far under the encoder's 7.9·10⁻⁵ rad)
+//! q⃛T_c³/6, is below 10⁻⁶ rad for the bundled example's cycloids, far under the encoder's
+//! 7.9·10⁻⁵ rad)
 //! and its command drives the second half of the actuator sub-steps. The dead time is resolved
 //! to a fraction of the actuator sub-step (the input averaged over the sub-step).
 
@@ -376,7 +377,8 @@ impl SplitMix64 {
 /// bound is set by the coupling to the actuators, which see the joint along a quadratic path
 /// over the step (error q⃛s³/6), not by RK4 itself: on the bundled example (ideal sensors) a
 /// 4 ms step (ω·H = 0.46) moved Table V's tracking errors by up to 3 mrad against a 0.25 ms
-/// reference, the 2 ms step (0.23) by 0.15 mrad (`tests/control_integration.rs`).
+/// reference, the 2 ms step (0.23) by 0.15 mrad at equal actuator sub-steps
+/// (`tests/control_integration.rs` checks the automatic steps against finer ones).
 pub const MULTIBODY_STEP_LIMIT: f64 = 0.3;
 /// Most multibody steps per controller sample (a stiffer joint-side mode is refused).
 pub const MAX_MULTIBODY_STEPS: usize = 1000;
