@@ -275,7 +275,7 @@ impl StateReduction {
     /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r` (with T = I, q̈ = H⁻¹(τ − Cq̇ − G), the
     /// core's [`crate::dynamics::forward_dynamics`]):
     /// C q̇ + G = RNEA(q, q̇, 0), H by the CRBA on the RNEA's joint transforms
-    /// ([`mass_matrix_on_rnea_transforms`]), the products with the sparse T, and an in-place
+    /// (`mass_matrix_on_rnea_transforms`), the products with the sparse T, and an in-place
     /// Cholesky factorisation of the m×m M_r.
     pub fn forward_dynamics(
         &self,
