@@ -15,7 +15,7 @@
 //! four-bar is not linear, which is why the paper measures two extra angles to split its elbow
 //! mechanism into linear parts). Tᵀ preserves energy: ½q̇ᵀMq̇ = ½q̇_rᵀM_r q̇_r.
 
-use crate::dynamics::{crba, forward_dynamics, gravity_torques, nonlinear_effects, DynamicsError};
+use crate::dynamics::{crba, gravity_torques, nonlinear_effects, DynamicsError};
 use crate::model::Model;
 use crate::workspace::Workspace;
 
@@ -60,6 +60,9 @@ pub struct StateReduction {
     names: Vec<String>,
     /// Nonzeros of T: (row = tree joint, column = reduced coordinate, value).
     entries: Vec<(usize, usize, f64)>,
+    /// The products of M_r = TᵀHT's lower triangle: (r·m + s, i + j·n, T_ir·T_js) for s ≤ r
+    /// (H column-major).
+    mass_terms: Vec<(usize, usize, f64)>,
     offset: Vec<f64>,
     identity: bool,
 }
@@ -73,9 +76,11 @@ impl StateReduction {
             independent: (0..n).collect(),
             names: model.joint_names().map(str::to_string).collect(),
             entries: (0..n).map(|i| (i, i, 1.0)).collect(),
+            mass_terms: Vec::new(),
             offset: vec![0.0; n],
             identity: true,
         }
+        .with_mass_terms()
     }
 
     pub fn new(model: &Model, dependent: &[DependentJoint]) -> Result<Self, ReductionError> {
@@ -149,9 +154,26 @@ impl StateReduction {
             names: independent.iter().map(|&i| names[i].to_string()).collect(),
             independent,
             entries,
+            mass_terms: Vec::new(),
             offset,
             identity: false,
-        })
+        }
+        .with_mass_terms())
+    }
+
+    fn with_mass_terms(mut self) -> Self {
+        let (n, m) = (self.n, self.reduced_dof());
+        self.mass_terms = self
+            .entries
+            .iter()
+            .flat_map(|&(i, r, a)| {
+                self.entries
+                    .iter()
+                    .filter(move |&&(_, s, _)| s <= r)
+                    .map(move |&(j, s, b)| (r * m + s, i + j * n, a * b))
+            })
+            .collect();
+        self
     }
 
     /// Number of tree joints n.
@@ -250,9 +272,11 @@ impl ReducedWorkspace {
 }
 
 impl StateReduction {
-    /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r`. With T = I this is the core's
-    /// [`forward_dynamics`]; otherwise M = CRBA(q), C q̇ + G = RNEA(q, q̇, 0), the products with
-    /// the sparse T, and an in-place Cholesky factorisation of the m×m M_r.
+    /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r` (with T = I, q̈ = H⁻¹(τ − Cq̇ − G), the
+    /// core's [`crate::dynamics::forward_dynamics`]):
+    /// C q̇ + G = RNEA(q, q̇, 0), H by the CRBA on the RNEA's joint transforms
+    /// (`mass_matrix_on_rnea_transforms`), the products with the sparse T, and an in-place
+    /// Cholesky factorisation of the m×m M_r.
     pub fn forward_dynamics(
         &self,
         model: &Model,
@@ -262,17 +286,17 @@ impl StateReduction {
         tau_r: &[f64],
         qdd_r: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        if self.identity {
-            let qdd = forward_dynamics(model, &mut rw.ws, q_r, qd_r, tau_r, &[])?;
-            qdd_r.copy_from_slice(qdd);
-            return Ok(());
-        }
         let m = self.reduced_dof();
         self.expand(q_r, &mut rw.q);
         self.expand_velocity(qd_r, &mut rw.qd);
-        if let Some(index) = rw.q.iter().chain(&rw.qd).position(|v| !v.is_finite()) {
+        if let Some(index) =
+            rw.q.iter()
+                .chain(&rw.qd)
+                .chain(tau_r)
+                .position(|v| !v.is_finite())
+        {
             return Err(DynamicsError::NonFinite {
-                what: "reduced state",
+                what: "reduced state or torque",
                 index: index % self.n,
                 value: f64::NAN,
             });
@@ -280,24 +304,25 @@ impl StateReduction {
         let bias = nonlinear_effects(model, &mut rw.ws, &rw.q, &rw.qd);
         rw.tau.copy_from_slice(bias);
         self.project(&rw.tau, &mut rw.bias_r);
-        let h = crba(model, &mut rw.ws, &rw.q);
+        let h = if model.is_planar() {
+            crba(model, &mut rw.ws, &rw.q)
+        } else {
+            mass_matrix_on_rnea_transforms(model, &mut rw.ws)
+        };
+        let h = h.as_slice();
         rw.mass_r.fill(0.0);
-        for &(i, r, a) in &self.entries {
-            for &(j, s, b) in &self.entries {
-                if s <= r {
-                    rw.mass_r[r * m + s] += a * b * h[(i, j)];
-                }
-            }
+        for &(rs, ij, ab) in &self.mass_terms {
+            rw.mass_r[rs] += ab * h[ij];
         }
         for (k, out) in qdd_r.iter_mut().enumerate() {
             *out = tau_r[k] - rw.bias_r[k];
         }
-        cholesky_solve(&mut rw.mass_r, m, qdd_r).map_err(|pivot| {
-            DynamicsError::SingularMassMatrix {
-                joint: self.names[pivot.0].clone(),
-                pivot: pivot.1,
-            }
-        })
+        cholesky_factor(&mut rw.mass_r, m).map_err(|pivot| DynamicsError::SingularMassMatrix {
+            joint: self.names[pivot.0].clone(),
+            pivot: pivot.1,
+        })?;
+        cholesky_substitute(&rw.mass_r, m, qdd_r);
+        Ok(())
     }
 
     /// G_r(q_r) = Tᵀ G(T q_r + q₀) into `g_r`.
@@ -337,9 +362,44 @@ impl StateReduction {
     }
 }
 
-/// Solves M x = b in place for symmetric positive-definite M (lower triangle used, row-major
-/// m×m, overwritten by its Cholesky factor). Err((index, pivot)) if not positive definite.
-fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> Result<(), (usize, f64)> {
+/// H(q) by the composite-rigid-body algorithm (RBDA Table 6.2, as [`crba`]) on the joint
+/// transforms ⁱX_λ(q) that the 3D RNEA (here [`nonlinear_effects`] at the same q, without
+/// external forces) leaves in the workspace: one set of transforms and sin/cos per forward
+/// dynamics instead of two. `tests/control_sim.rs` checks it against [`crba`].
+fn mass_matrix_on_rnea_transforms<'w>(
+    model: &Model,
+    ws: &'w mut Workspace,
+) -> &'w nalgebra::DMatrix<f64> {
+    let bodies = model.bodies();
+    for (i, body) in bodies.iter().enumerate() {
+        ws.composite[i] = body.inertia;
+    }
+    ws.mass_matrix.fill(0.0);
+    for i in (0..bodies.len()).rev() {
+        if let Some(p) = bodies[i].parent {
+            let c = ws.composite[i].transformed_to_parent(&ws.x_parent[i]);
+            ws.composite[p] += c;
+        }
+    }
+    for i in 0..bodies.len() {
+        let s = bodies[i].joint.motion_subspace();
+        let mut f = ws.composite[i].mul_motion(&s);
+        ws.mass_matrix[(i, i)] = s.dot(&f) + bodies[i].joint.armature;
+        let mut j = i;
+        while let Some(p) = bodies[j].parent {
+            f = ws.x_parent[j].inv_apply_force(&f);
+            j = p;
+            let hij = bodies[j].joint.motion_subspace().dot(&f);
+            ws.mass_matrix[(i, j)] = hij;
+            ws.mass_matrix[(j, i)] = hij;
+        }
+    }
+    &ws.mass_matrix
+}
+
+/// Factors symmetric positive-definite M = LLᵀ in place (lower triangle used, row-major m×m,
+/// overwritten by L). Err((index, pivot)) if not positive definite.
+fn cholesky_factor(a: &mut [f64], m: usize) -> Result<(), (usize, f64)> {
     let scale = (0..m).map(|i| a[i * m + i].abs()).fold(0.0, f64::max);
     for j in 0..m {
         let mut d = a[j * m + j];
@@ -359,6 +419,11 @@ fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> Result<(), (usize, 
             a[i * m + j] = v / d;
         }
     }
+    Ok(())
+}
+
+/// Solves LLᵀx = b in place with the factor of [`cholesky_factor`].
+fn cholesky_substitute(a: &[f64], m: usize, b: &mut [f64]) {
     for i in 0..m {
         let mut v = b[i];
         for k in 0..i {
@@ -373,5 +438,4 @@ fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> Result<(), (usize, 
         }
         b[i] = v / a[i * m + i];
     }
-    Ok(())
 }
