@@ -15,7 +15,9 @@
 //! four-bar is not linear, which is why the paper measures two extra angles to split its elbow
 //! mechanism into linear parts). Tᵀ preserves energy: ½q̇ᵀMq̇ = ½q̇_rᵀM_r q̇_r.
 
-use crate::dynamics::{crba, gravity_torques, nonlinear_effects, DynamicsError};
+use crate::dynamics::{
+    crba, crba_on_transforms, gravity_torques, nonlinear_effects, DynamicsError,
+};
 use crate::model::Model;
 use crate::workspace::Workspace;
 
@@ -275,8 +277,8 @@ impl StateReduction {
     /// q̈_r = M_r⁻¹ (τ_r − C_r q̇_r − G_r) into `qdd_r` (with T = I, q̈ = H⁻¹(τ − Cq̇ − G), the
     /// core's [`crate::dynamics::forward_dynamics`]):
     /// C q̇ + G = RNEA(q, q̇, 0), H by the CRBA on the RNEA's joint transforms
-    /// (`mass_matrix_on_rnea_transforms`), the products with the sparse T, and an in-place
-    /// Cholesky factorisation of the m×m M_r.
+    /// ([`crba_on_transforms`]), the products with the sparse T, and an in-place Cholesky
+    /// factorisation of the m×m M_r.
     pub fn forward_dynamics(
         &self,
         model: &Model,
@@ -307,7 +309,7 @@ impl StateReduction {
         let h = if model.is_planar() {
             crba(model, &mut rw.ws, &rw.q)
         } else {
-            mass_matrix_on_rnea_transforms(model, &mut rw.ws)
+            crba_on_transforms(model, &mut rw.ws)
         };
         let h = h.as_slice();
         rw.mass_r.fill(0.0);
@@ -360,41 +362,6 @@ impl StateReduction {
         let t = self.matrix();
         t.transpose() * h * t
     }
-}
-
-/// H(q) by the composite-rigid-body algorithm (RBDA Table 6.2, as [`crba`]) on the joint
-/// transforms ⁱX_λ(q) that the 3D RNEA (here [`nonlinear_effects`] at the same q, without
-/// external forces) leaves in the workspace: one set of transforms and sin/cos per forward
-/// dynamics instead of two. `tests/control_sim.rs` checks it against [`crba`].
-fn mass_matrix_on_rnea_transforms<'w>(
-    model: &Model,
-    ws: &'w mut Workspace,
-) -> &'w nalgebra::DMatrix<f64> {
-    let bodies = model.bodies();
-    for (i, body) in bodies.iter().enumerate() {
-        ws.composite[i] = body.inertia;
-    }
-    ws.mass_matrix.fill(0.0);
-    for i in (0..bodies.len()).rev() {
-        if let Some(p) = bodies[i].parent {
-            let c = ws.composite[i].transformed_to_parent(&ws.x_parent[i]);
-            ws.composite[p] += c;
-        }
-    }
-    for i in 0..bodies.len() {
-        let s = bodies[i].joint.motion_subspace();
-        let mut f = ws.composite[i].mul_motion(&s);
-        ws.mass_matrix[(i, i)] = s.dot(&f) + bodies[i].joint.armature;
-        let mut j = i;
-        while let Some(p) = bodies[j].parent {
-            f = ws.x_parent[j].inv_apply_force(&f);
-            j = p;
-            let hij = bodies[j].joint.motion_subspace().dot(&f);
-            ws.mass_matrix[(i, j)] = hij;
-            ws.mass_matrix[(j, i)] = hij;
-        }
-    }
-    &ws.mass_matrix
 }
 
 /// Factors symmetric positive-definite M = LLᵀ in place (lower triangle used, row-major m×m,

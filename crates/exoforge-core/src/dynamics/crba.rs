@@ -12,6 +12,16 @@ pub fn crba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w DMatrix<
     assert_eq!(q.len(), n, "q has {} entries, model {n} dof", q.len());
     for (i, body) in model.bodies.iter().enumerate() {
         ws.x_parent[i] = body.joint.transform(&body.placement, q[i]);
+    }
+    crba_on_transforms(model, ws)
+}
+
+/// [`crba`] on the joint transforms ⁱX_λ(q) already in the workspace — as the RNEA leaves them
+/// at the same q (no external forces): one set of transforms and sin/cos per forward dynamics
+/// instead of two (the control simulation's reduced dynamics).
+pub fn crba_on_transforms<'w>(model: &Model, ws: &'w mut Workspace) -> &'w DMatrix<f64> {
+    let n = model.dof();
+    for (i, body) in model.bodies.iter().enumerate() {
         ws.composite[i] = body.inertia;
     }
     for i in (0..n).rev() {

@@ -9,7 +9,7 @@ mod forward;
 pub(crate) mod planar;
 mod rnea;
 
-pub use crba::crba;
+pub use crba::{crba, crba_on_transforms};
 pub use energy::{kinetic_energy, potential_energy};
 pub use forward::{forward_dynamics, DynamicsError};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, ExternalForce};
