@@ -352,7 +352,7 @@ pub struct MarginCell {
 
 /// Fill of a margin: red where a check fails (< 0), amber within 10 % of a limit, green beyond.
 pub fn margin_color(margin: f64) -> &'static str {
-    if !(margin >= 0.0) {
+    if margin.is_nan() || margin < 0.0 {
         "#e6735c"
     } else if margin < 0.1 {
         "#f5c56b"
