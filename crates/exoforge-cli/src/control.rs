@@ -647,9 +647,12 @@ mod plot {
 use exoforge_present::escape;
 
 fn html_page(title: &str, body: &str) -> String {
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\n<style>body{{font-family:sans-serif;max-width:820px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #bbb;padding:3px 8px;text-align:right}}th{{background:#eee}}td:first-child,th:first-child{{text-align:left}}figure{{margin:1em 0}}</style></head>\n<body><h1>{t}</h1>\n{body}\n<p style=\"color:#777\">exoforge control — equations and definitions in docs/control.md</p></body></html>\n",
-        t = escape(title)
+    exoforge_present::page(
+        title,
+        &format!(
+            "<h1>{}</h1>\n{body}\n<p style=\"color:#777\">exoforge control — equations and definitions in docs/control.md</p>",
+            escape(title)
+        ),
     )
 }
 

@@ -21,7 +21,7 @@ use exoforge_study::design::compare::Comparison;
 use exoforge_study::design::json::{self as design_json, checks_json};
 use exoforge_study::design::sensitivity::Sensitivity;
 use exoforge_study::design::summary::{
-    failing as summary_failing, FailingCheck, PractitionerSummary,
+    failing as summary_failing, FailingCheck, MassItem, PractitionerSummary,
 };
 use exoforge_study::design::{design_from_file, DesignRun};
 use exoforge_study::io::design_toml::DesignFile;
@@ -675,6 +675,15 @@ fn sensitivity_report(d: &DesignRun, s: &Sensitivity) -> Report {
     r
 }
 
+/// A mass budget as "item m kg + item m kg …".
+pub(crate) fn mass_items_text(items: &[MassItem]) -> String {
+    items
+        .iter()
+        .map(|m| format!("{} {:.3} kg", m.item, m.mass_kg))
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
 fn yes_no(b: bool) -> &'static str {
     if b {
         "yes"
@@ -758,15 +767,10 @@ fn practitioner_notes(s: &PractitionerSummary) -> Vec<String> {
         s.options.energy_density_wh_per_kg,
         figure(s.battery_cell_mass_kg, "kg"),
     ));
-    let items: Vec<String> = s
-        .mass_budget
-        .iter()
-        .map(|m| format!("{} {:.3} kg", m.item, m.mass_kg))
-        .collect();
     out.push(format!(
         "summary worn mass (both legs): {:.3} kg = {}",
         s.worn_mass_kg,
-        items.join(" + ")
+        mass_items_text(&s.mass_budget)
     ));
     if let Some(c) = s.drives_cost {
         out.push(format!(

@@ -687,9 +687,7 @@ fn html_report(part: &PopulationPart, report: &Report) -> String {
         body += "</tr>";
     }
     body += "</table>";
-    format!(
-        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Exoforge population</title><style>body{{font-family:sans-serif;margin:2em}} .row{{display:flex;flex-wrap:wrap;gap:8px}} table{{border-collapse:collapse;font-size:11px}} td,th{{border:1px solid #ccc;padding:2px 4px}}</style></head><body>{body}</body></html>\n"
-    )
+    exoforge_present::page("Exoforge population", &body)
 }
 
 /// Tables 8–9 layout: a block of rows per group (mean, SD, min, max, percentiles), one column

@@ -209,19 +209,8 @@ pub fn render(d: &DesignRun) -> String {
         .iter()
         .map(|n| format!("<li>{}</li>", esc(n)))
         .collect();
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>Exoforge design report</title>
-<style>
-body {{ font-family: sans-serif; margin: 2em; color: #222; }}
-table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
-td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: right; }}
-th {{ background: #f0f0f0; }}
-figure {{ margin: 1em 0; }}
-.err {{ color: #b00; }}
-</style></head>
-<body data-plots="0">
-<h1>Exoforge drivetrain design</h1>
+    let body = format!(
+        r#"<h1>Exoforge drivetrain design</h1>
 <p>{exo} on {motion}; catalog: {cat}; mass feedback: {status:?}, {iters} iterations, design {verified} every check with its own mass on the model.</p>
 <ul>{notes}</ul>
 <h2>Requirements and choice</h2>
@@ -237,10 +226,6 @@ figure {{ margin: 1em 0; }}
 {check_tables}
 <h2>Practitioner's summary</h2>
 {practitioner}
-<script>
-document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
-</script>
-</body></html>
 "#,
         practitioner = practitioner_html(&d.summary(&d.options.energy)),
         exo = esc(&m.exo.name),
@@ -253,7 +238,8 @@ document.body.setAttribute("data-plots", String(document.querySelectorAll("figur
         } else {
             "does NOT pass"
         },
-    )
+    );
+    crate::page("Exoforge design report", &body)
 }
 
 /// The practitioner's summary as tables: parts and sources, alternatives, energy, mass budget.
@@ -425,29 +411,17 @@ pub fn sensitivity_html(d: &DesignRun, s: &Sensitivity) -> String {
             )
         })
         .collect();
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>Exoforge design sensitivity</title>
-<style>
-body {{ font-family: sans-serif; margin: 2em; color: #222; }}
-table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
-td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: right; }}
-th {{ background: #f0f0f0; }}
-</style></head>
-<body data-plots="0">
-<h1>Sensitivity of the chosen design</h1>
+    let body = format!(
+        r#"<h1>Sensitivity of the chosen design</h1>
 <p>{exo} on {motion}; the chosen drives ({chosen}) fixed, each wearer with their own body on the model and the drives' mass; the same checks as the design.</p>
 <ul>{notes}</ul>
 <figure id="plot-sensitivity" class="plot">{grid}<figcaption>Which check binds where: each cell the smallest margin of the joint's checks for that wearer (or cadence).</figcaption></figure>
 <table><tr><th>variant</th><th>stature (m)</th><th>mass (kg)</th><th>stride duration ×</th><th>joint</th><th>peak torque (N·m)</th><th>passes</th><th>smallest margin</th><th>binding check</th><th>failing checks</th></tr>
 {table}</table>
-<script>
-document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
-</script>
-</body></html>
 "#,
         exo = esc(&d.model.exo.name),
         motion = esc(&d.model.prepared.motion.motion().name),
         chosen = esc(&chosen.join("; ")),
-    )
+    );
+    crate::page("Exoforge design sensitivity", &body)
 }

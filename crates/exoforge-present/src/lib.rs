@@ -7,6 +7,35 @@
 pub mod design_report;
 pub mod plot;
 
+/// One self-contained HTML page around `body` (which is trusted markup; `title` is escaped):
+/// the reports' one stylesheet, and a script that sets `data-plots` on the body to the number of
+/// plotted figures (`figure.plot svg`), which the browser checks read.
+pub fn page(title: &str, body: &str) -> String {
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; color: #222; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
+td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: right; }}
+th {{ background: #f0f0f0; }}
+td:first-child, th:first-child {{ text-align: left; }}
+pre {{ font-size: 11px; overflow-x: auto; }}
+figure {{ margin: 1em 0; }}
+.row {{ display: flex; flex-wrap: wrap; gap: 8px; }}
+.err {{ color: #b00; }}
+</style></head>
+<body data-plots="0">
+{body}
+<script>
+document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
+</script>
+</body></html>
+"#,
+        title = escape(title)
+    )
+}
+
 /// `text` safe inside HTML element content and inside single- or double-quoted attribute
 /// values: `& < > " '` become character references.
 pub fn escape(text: &str) -> String {

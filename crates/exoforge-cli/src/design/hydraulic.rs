@@ -105,15 +105,10 @@ fn summary_lines(s: &HydraulicSummary) -> Vec<String> {
         if s.battery_cell_mass_kg <= s.payload_kg { "within" } else { "MORE than" },
         s.payload_kg
     ));
-    let items: Vec<String> = s
-        .mass_budget
-        .iter()
-        .map(|m| format!("{} {:.3} kg", m.item, m.mass_kg))
-        .collect();
     out.push(format!(
         "worn mass known (both legs): {:.3} kg = {}; cylinders, hoses, valves and pump: not known",
         s.known_worn_mass_kg,
-        items.join(" + ")
+        super::mass_items_text(&s.mass_budget)
     ));
     out.extend(s.notes.iter().cloned());
     out
@@ -182,17 +177,8 @@ fn render(
         .iter()
         .map(|l| format!("<li>{}</li>", esc(l)))
         .collect();
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>Exoforge hydraulic design report</title>
-<style>
-body {{ font-family: sans-serif; margin: 2em; color: #222; }}
-pre {{ font-size: 11px; overflow-x: auto; }}
-figure {{ margin: 1em 0; }}
-.err {{ color: #b00; }}
-</style></head>
-<body data-plots="0">
-<h1>Exoforge hydraulic design</h1>
+    let body = format!(
+        r#"<h1>Exoforge hydraulic design</h1>
 <p>{exo} on {motion}; supply {supply:.2} MPa.</p>
 <h2>Per joint</h2>
 <pre>{table}</pre>
@@ -204,14 +190,11 @@ figure {{ margin: 1em 0; }}
 <figure id="plot-velocity" class="plot">{velocity}<figcaption>L̇ = Σ ∂L/∂qⱼ q̇ⱼ (+ = extending).</figcaption></figure>
 <h2>Pressure</h2>
 <figure id="plot-pressure" class="plot">{pressure}<figcaption>p(t) = |τ|/(A·|∂L/∂q|)/(1 − loss), the chamber area matching the force direction, for the chosen bore.</figcaption></figure>
-<script>
-document.body.setAttribute("data-plots", String(document.querySelectorAll("figure.plot svg").length));
-</script>
-</body></html>
 "#,
         exo = esc(&model.exo.name),
         motion = esc(&model.prepared.motion.motion().name),
         supply = leg.supply_pa / 1e6,
         table = esc(&table),
-    )
+    );
+    exoforge_present::page("Exoforge hydraulic design report", &body)
 }

@@ -11,7 +11,7 @@
 //! valve-controlled layout. The battery figure is E_supply at the walking time, pump and motor
 //! losses excluded (a lower bound).
 
-use super::summary::{EnergyOptions, MassItem, ENERGY_DENSITY_SOURCE};
+use super::summary::{frame_items, payload_item, EnergyOptions, MassItem, ENERGY_DENSITY_SOURCE};
 use super::DesignModel;
 use crate::error::StudyError;
 use crate::hydraulic::LegHydraulics;
@@ -175,23 +175,9 @@ impl DesignModel {
         let positive_work = both_sum(|j| j.positive_work_j);
         let strides_per_hour = 3600.0 / period;
         let battery_energy_wh = supply_energy * strides_per_hour * options.walking_time_h / 3600.0;
-        let mut mass_budget: Vec<MassItem> = exo
-            .frames
-            .iter()
-            .map(|(segment, m)| MassItem {
-                item: format!("frame: {segment}"),
-                mass_kg: 2.0 * m.mass_kg,
-                basis: format!("exoskeleton file, 2 × {} kg", m.mass_kg),
-            })
-            .collect();
+        let mut mass_budget = frame_items(&exo);
+        mass_budget.extend(payload_item(&exo));
         let payload_kg = exo.payload.as_ref().map_or(0.0, |p| 2.0 * p.mass_kg);
-        if let Some(p) = &exo.payload {
-            mass_budget.push(MassItem {
-                item: "payload (battery, electronics)".into(),
-                mass_kg: 2.0 * p.mass_kg,
-                basis: format!("exoskeleton file, 2 × {} kg", p.mass_kg),
-            });
-        }
         let known_worn_mass_kg = mass_budget.iter().map(|m| m.mass_kg).sum();
         let notes = vec![
             format!(

@@ -7,6 +7,7 @@
 use super::DesignRun;
 use crate::error::StudyError;
 use exoforge_catalog::Provenance;
+use exoforge_core::exoskeleton::Exoskeleton;
 use exoforge_core::sizing::checks::operating_points;
 use exoforge_core::sizing::energy::{cycle_energy, CycleEnergy};
 use exoforge_core::sizing::{Candidate, CheckStatus, Evaluation};
@@ -143,6 +144,27 @@ pub struct MassItem {
     pub item: String,
     pub mass_kg: f64,
     pub basis: String,
+}
+
+/// The exoskeleton file's frame parts, both legs (the file describes one).
+pub(crate) fn frame_items(exo: &Exoskeleton) -> Vec<MassItem> {
+    exo.frames
+        .iter()
+        .map(|(segment, m)| MassItem {
+            item: format!("frame: {segment}"),
+            mass_kg: 2.0 * m.mass_kg,
+            basis: format!("exoskeleton file, 2 × {} kg", m.mass_kg),
+        })
+        .collect()
+}
+
+/// The exoskeleton file's payload, both legs.
+pub(crate) fn payload_item(exo: &Exoskeleton) -> Option<MassItem> {
+    exo.payload.as_ref().map(|p| MassItem {
+        item: "payload (battery, electronics)".into(),
+        mass_kg: 2.0 * p.mass_kg,
+        basis: format!("exoskeleton file, 2 × {} kg", p.mass_kg),
+    })
 }
 
 /// The practitioner's summary.
@@ -390,15 +412,7 @@ impl DesignRun {
         // The worn exoskeleton as carried: the file's frame and payload, the chosen drives.
         let masses: Vec<Option<f64>> = finals.iter().map(|e| e.and_then(|e| e.mass_kg)).collect();
         let exo = self.model.exo_with(&masses);
-        let mut mass_budget: Vec<MassItem> = exo
-            .frames
-            .iter()
-            .map(|(segment, m)| MassItem {
-                item: format!("frame: {segment}"),
-                mass_kg: 2.0 * m.mass_kg,
-                basis: format!("exoskeleton file, 2 × {} kg", m.mass_kg),
-            })
-            .collect();
+        let mut mass_budget = frame_items(&exo);
         for a in &exo.actuators {
             let sized = self.model.joints.iter().position(|j| j.name == a.joint);
             mass_budget.push(MassItem {
@@ -420,13 +434,7 @@ impl DesignRun {
             }
         }
         let payload_kg = exo.payload.as_ref().map_or(0.0, |p| 2.0 * p.mass_kg);
-        if let Some(p) = &exo.payload {
-            mass_budget.push(MassItem {
-                item: "payload (battery, electronics)".into(),
-                mass_kg: 2.0 * p.mass_kg,
-                basis: format!("exoskeleton file, 2 × {} kg", p.mass_kg),
-            });
-        }
+        mass_budget.extend(payload_item(&exo));
         let worn_mass_kg = exo.worn_mass_kg();
         if let Some(cells) = battery_cell_mass_kg {
             notes.push(format!(
