@@ -47,6 +47,7 @@ pub fn run(args: &HydraulicArgs) -> Result<Report, CliError> {
     let inputs = LegInputs {
         geometry: args.geometry.as_ref(),
         pressure_mpa: args.pressure_mpa,
+        rotary_at_every_joint: false,
     };
     let (leg, _) = prepared.hydraulic(&inputs, &catalog)?;
     let title = format!("Hydraulic actuation: {}", args.torques.motion);

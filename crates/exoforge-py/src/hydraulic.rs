@@ -135,6 +135,7 @@ pub fn hydraulic(
         let inputs = LegInputs {
             geometry: geometry.as_ref(),
             pressure_mpa,
+            rotary_at_every_joint: false,
         };
         let (leg, _) = prepared.hydraulic(&inputs, &catalog)?;
         Ok((prepared, leg))

@@ -250,6 +250,8 @@ pub struct JointResult {
     pub displacement: Option<f64>,
     /// Where the size came from: given, catalog part, or continuous sizing.
     pub source: String,
+    /// The catalog part's mass (kg), where the size is a catalog part that has one.
+    pub mass_kg: Option<f64>,
     pub peak_torque_nm: f64,
     pub peak_pressure_pa: f64,
     pub peak_flow_m3ps: f64,
@@ -260,11 +262,14 @@ pub struct JointResult {
     pub checks: Vec<String>,
 }
 
-/// What [`evaluate_leg`] needs besides the motion: the geometry file and the supply pressure
-/// override (MPa).
+/// What [`evaluate_leg`] needs besides the motion: the geometry file, the supply pressure
+/// override (MPa), and which technology (the geometry's actuators, or rotary motors).
 pub struct LegInputs<'a> {
     pub geometry: Option<&'a PathBuf>,
     pub pressure_mpa: Option<f64>,
+    /// A rotary vane motor on every joint's axis instead of the geometry's actuators (the other
+    /// hydraulic technology, as the LIMPACT's), sized from the catalog or continuously.
+    pub rotary_at_every_joint: bool,
 }
 
 /// A hydraulic evaluation of a leg.
@@ -338,10 +343,21 @@ pub fn evaluate_leg(
             "torque and kinematics sample counts differ",
         ));
     }
-    let acts = actuators(chain, &file).map_err(|e| match &path {
-        Some(p) => e.context(&p.display().to_string()),
-        None => e,
-    })?;
+    let acts = if inputs.rotary_at_every_joint {
+        joints
+            .iter()
+            .map(|&joint| Actuator::Rotary {
+                joint,
+                name: ["hip", "knee", "ankle"][joint.min(2)].to_string(),
+                given: None,
+            })
+            .collect()
+    } else {
+        actuators(chain, &file).map_err(|e| match &path {
+            Some(p) => e.context(&p.display().to_string()),
+            None => e,
+        })?
+    };
     let catalog = catalog_parts(catalog)?;
     let mut results = Vec::new();
     for act in &acts {
@@ -411,8 +427,8 @@ fn evaluate(
             let peak_torque_nm = tau.iter().map(|t| t[*joint].abs()).fold(0.0, f64::max);
             let need = RotaryActuator::minimum_displacement(peak_torque_nm, p_eff).map_err(hyd)?;
             let mut checks = Vec::new();
-            let (motor, source) = match given {
-                Some(g) => (*g, "given".to_string()),
+            let (motor, source, mass_kg) = match given {
+                Some(g) => (*g, "given".to_string(), None),
                 None => {
                     let best = catalog
                         .rotaries
@@ -426,12 +442,14 @@ fn evaluate(
                                 displacement_m3_per_rad: d,
                             },
                             format!("catalog: {}", r.part),
+                            r.mass.map(|m| m.si()),
                         ),
                         None => (
                             RotaryActuator {
                                 displacement_m3_per_rad: need.max(1e-12),
                             },
                             "continuous".to_string(),
+                            None,
                         ),
                     }
                 }
@@ -468,6 +486,7 @@ fn evaluate(
                 size: None,
                 displacement: Some(motor.displacement_m3_per_rad),
                 source,
+                mass_kg,
                 peak_torque_nm,
                 peak_pressure_pa,
                 peak_power_w,
@@ -550,9 +569,9 @@ fn evaluate(
                         STEEL_YOUNGS_MODULUS_PA,
                     ) / rod_ratio,
                 );
-            let (size, source) = match given {
-                Some(g) => (Some(*g), "given".to_string()),
-                None if !needed_bore.is_finite() => (None, "none (moment arm 0)".to_string()),
+            let (size, source, mass_kg) = match given {
+                Some(g) => (Some(*g), "given".to_string(), None),
+                None if !needed_bore.is_finite() => (None, "none (moment arm 0)".to_string(), None),
                 None => {
                     let stroke_need = span_m;
                     let best = catalog
@@ -569,7 +588,11 @@ fn evaluate(
                         })
                         .min_by(|a, b| a.1.bore_m.total_cmp(&b.1.bore_m));
                     match best {
-                        Some((c, size)) => (Some(size), format!("catalog: {}", c.part)),
+                        Some((c, size)) => (
+                            Some(size),
+                            format!("catalog: {}", c.part),
+                            c.mass.map(|m| m.si()),
+                        ),
                         None => (
                             Some(CylinderSize {
                                 bore_m: needed_bore.max(1e-6),
@@ -580,6 +603,7 @@ fn evaluate(
                             } else {
                                 "continuous (no catalog cylinder fits)".to_string()
                             },
+                            None,
                         ),
                     }
                 }
@@ -677,6 +701,7 @@ fn evaluate(
                 size,
                 displacement: None,
                 source,
+                mass_kg,
                 checks,
             })
         }

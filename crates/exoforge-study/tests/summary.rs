@@ -215,13 +215,37 @@ fn hydraulic_summary_energy_flow_and_budget_follow_from_the_evaluation() {
     let inputs = LegInputs {
         geometry: None,
         pressure_mpa: None,
+        rotary_at_every_joint: false,
     };
     let leg = model.hydraulic(&inputs, &catalog).unwrap();
-    let s = model
-        .hydraulic_summary(&leg, &EnergyOptions::default())
-        .unwrap();
-    assert_eq!(s.joints.len(), 3);
     let w = &model.prepared.cycle.weight_s;
+    let rotary = model
+        .hydraulic(
+            &LegInputs {
+                rotary_at_every_joint: true,
+                ..inputs
+            },
+            &catalog,
+        )
+        .unwrap();
+    let s = model
+        .hydraulic_summary(&leg, Some(&rotary), &EnergyOptions::default())
+        .unwrap();
+    // The other technology at every joint: a rotary vane motor for the same demand, its supply
+    // energy p_s × D ∮|q̇| dt.
+    for (j, r) in s.joints.iter().zip(&rotary.joints) {
+        let a = j.alternative.as_ref().unwrap();
+        assert_eq!(a.kind, "rotary");
+        let d = r.displacement.unwrap();
+        let [_, qd, _] = model.prepared.joint_kinematics();
+        let k = ["hip", "knee", "ankle"]
+            .iter()
+            .position(|n| *n == j.joint)
+            .unwrap();
+        let volume: f64 = qd.iter().zip(w).map(|(v, w)| d * v[k].abs() * w).sum();
+        assert!((a.supply_energy_j - leg.supply_pa * volume).abs() < 1e-9 * a.supply_energy_j);
+    }
+    assert_eq!(s.joints.len(), 3);
     let mut volume = 0.0;
     for j in &leg.joints {
         volume += j.flow_m3ps.iter().zip(w).map(|(q, w)| q * w).sum::<f64>();

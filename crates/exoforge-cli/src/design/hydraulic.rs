@@ -34,6 +34,7 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
     let inputs = LegInputs {
         geometry: args.geometry.as_ref(),
         pressure_mpa: args.pressure_mpa,
+        rotary_at_every_joint: false,
     };
     let leg = model.hydraulic(&inputs, &catalog)?;
     let title = format!(
@@ -41,7 +42,16 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
         model.exo.name,
         model.prepared.motion.motion().name
     );
-    let practitioner = model.hydraulic_summary(&leg, &EnergyOptions::from_file(&cfg)?)?;
+    // The other technology for the same demand: a rotary vane motor on every joint's axis.
+    let rotary = model.hydraulic(
+        &LegInputs {
+            rotary_at_every_joint: true,
+            ..inputs
+        },
+        &catalog,
+    )?;
+    let practitioner =
+        model.hydraulic_summary(&leg, Some(&rotary), &EnergyOptions::from_file(&cfg)?)?;
     let lines = summary_lines(&practitioner);
     let mut r = summary_report(&title, &leg);
     if let Some(path) = &args.report {
@@ -79,6 +89,24 @@ fn summary_lines(s: &HydraulicSummary) -> Vec<String> {
             )
         })
         .collect();
+    for j in &s.joints {
+        if let Some(a) = &j.alternative {
+            out.push(format!(
+                "{} other technology: {} {}{}; {}; drawn at the supply {:.2} J per stride (one leg)",
+                j.joint,
+                a.kind,
+                a.size,
+                a.mass_kg
+                    .map_or(String::new(), |m| format!(", {m:.3} kg (catalog)")),
+                if a.passes {
+                    "passes every check".to_string()
+                } else {
+                    a.failing.join("; ")
+                },
+                a.supply_energy_j
+            ));
+        }
+    }
     out.push(format!(
         "supply (both legs, the other half a stride later): flow mean {:.3} L/min, peak {:.3} L/min; a pump of the mean flow needs an accumulator of {:.1} cm³ (the swing of ∫(Q − Q̄)dt); pump hydraulic power {:.1} W with it, {:.1} W without",
         6e4 * s.mean_flow_m3ps,

@@ -1,7 +1,8 @@
 //! The practitioner's summary of a hydraulic design (`design --actuation hydraulic`): per joint
 //! the actuator and its energy per stride, the supply of both legs (mean and peak flow, the
-//! accumulator that lets a pump deliver only the mean), the battery for a walking time, and the
-//! worn mass budget. docs/hydraulics.md.
+//! accumulator that lets a pump deliver only the mean), the battery for a walking time, the
+//! worn mass budget, and per joint the other hydraulic technology — a rotary vane motor on the
+//! joint's axis, as the LIMPACT's — with its checks and energy. docs/hydraulics.md.
 //!
 //! Energy from a constant-pressure supply (a pump with a relief valve or an accumulator, servo
 //! valves at the joints): the supply delivers every joint's flow at the supply pressure p_s
@@ -14,7 +15,7 @@
 use super::summary::{frame_items, payload_item, EnergyOptions, MassItem, ENERGY_DENSITY_SOURCE};
 use super::DesignModel;
 use crate::error::StudyError;
-use crate::hydraulic::LegHydraulics;
+use crate::hydraulic::{JointResult, LegHydraulics};
 use serde::Serialize;
 
 /// One joint's actuator and its energy per stride (one leg).
@@ -33,6 +34,22 @@ pub struct HydraulicJointSummary {
     pub load_energy_j: f64,
     pub mean_flow_m3ps: f64,
     pub peak_flow_m3ps: f64,
+    /// The other technology at this joint (a rotary vane motor for a cylinder), if evaluated.
+    pub alternative: Option<HydraulicAlternative>,
+}
+
+/// Another actuator for the same joint and demand, checked the same way.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HydraulicAlternative {
+    pub kind: &'static str,
+    pub size: String,
+    /// The catalog part's sourced mass (kg), if it is one.
+    pub mass_kg: Option<f64>,
+    pub passes: bool,
+    /// The checks it fails, as sentences.
+    pub failing: Vec<String>,
+    /// p_s ∮ Q dt (J, one leg).
+    pub supply_energy_j: f64,
 }
 
 /// The hydraulic practitioner's summary.
@@ -109,11 +126,28 @@ pub fn supply_sizing(q: &[f64], weight_s: &[f64]) -> (f64, f64, f64) {
     (mean, peak, hi - lo)
 }
 
+/// How a joint's actuator is sized, in words.
+fn size_text(j: &JointResult) -> String {
+    match (&j.size, j.displacement) {
+        (Some(s), _) => format!(
+            "bore {:.1} mm, rod {:.1} mm ({})",
+            1e3 * s.bore_m,
+            1e3 * s.rod_m,
+            j.source
+        ),
+        (None, Some(d)) => format!("displacement {:.2} cm³/rad ({})", 1e6 * d, j.source),
+        (None, None) => j.source.clone(),
+    }
+}
+
 impl DesignModel {
-    /// The practitioner's summary of the hydraulic evaluation `leg` of this design.
+    /// The practitioner's summary of the hydraulic evaluation `leg` of this design, with
+    /// `alternative` the same demand on the other technology (evaluated with
+    /// `LegInputs::rotary_at_every_joint`).
     pub fn hydraulic_summary(
         &self,
         leg: &LegHydraulics,
+        alternative: Option<&LegHydraulics>,
         options: &EnergyOptions,
     ) -> Result<HydraulicSummary, StudyError> {
         // The demand the evaluation sized for (frame and payload on the model, no actuators).
@@ -142,22 +176,30 @@ impl DesignModel {
                     volume += q * weight[i];
                     load += j.pressure_pa.get(i).copied().unwrap_or(0.0) * q * weight[i];
                 }
-                let size = match (&j.size, j.displacement) {
-                    (Some(s), _) => format!(
-                        "bore {:.1} mm, rod {:.1} mm ({})",
-                        1e3 * s.bore_m,
-                        1e3 * s.rod_m,
-                        j.source
-                    ),
-                    (None, Some(d)) => {
-                        format!("displacement {:.2} cm³/rad ({})", 1e6 * d, j.source)
-                    }
-                    (None, None) => j.source.clone(),
-                };
+                let alternative = alternative
+                    .and_then(|a| a.joints.iter().find(|x| x.name == j.name))
+                    .map(|a| {
+                        let failing: Vec<String> = a
+                            .checks
+                            .iter()
+                            .filter(|c| c.starts_with("FAIL"))
+                            .cloned()
+                            .collect();
+                        let volume: f64 = a.flow_m3ps.iter().zip(weight).map(|(q, w)| q * w).sum();
+                        HydraulicAlternative {
+                            kind: a.kind,
+                            size: size_text(a),
+                            mass_kg: a.mass_kg,
+                            passes: failing.is_empty(),
+                            failing,
+                            supply_energy_j: ps * volume,
+                        }
+                    });
                 HydraulicJointSummary {
                     joint: j.name.clone(),
                     kind: j.kind,
-                    size,
+                    size: size_text(j),
+                    alternative,
                     positive_work_j: positive,
                     supply_energy_j: ps * volume,
                     load_energy_j: load,
