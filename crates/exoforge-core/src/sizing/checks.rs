@@ -315,9 +315,28 @@ impl CheckId {
         }
     }
 
-    /// A check of the motor (as opposed to the gearbox).
-    pub fn is_motor(self) -> bool {
-        (self as usize) < CheckId::Mass as usize
+    /// A check of the motor alone (what the ratio study judges through an ideal gear), as
+    /// opposed to the combination's mass and the gearbox's checks.
+    pub const fn is_motor(self) -> bool {
+        use CheckId::*;
+        match self {
+            RotorInertia
+            | MotorRmsTorque
+            | MotorPeakTorque
+            | DriverCurrentLimit
+            | TorqueSpeedEnvelope
+            | MotorMaxSpeed
+            | WindingTemperature
+            | HoldTorque
+            | HoldWindingTemperature => true,
+            Mass
+            | GearAverageTorque
+            | GearRepeatedPeakTorque
+            | GearMomentaryPeakTorque
+            | GearMaxInputSpeed
+            | GearAverageInputSpeed
+            | GearLife => false,
+        }
     }
 
     pub const fn unit(self) -> &'static str {

@@ -6,7 +6,7 @@
 //! RMS² = ⟨c²⟩/N² + 2J⟨c·q̈⟩ + J²N²⟨q̈²⟩, minimal at N* = (⟨c²⟩/⟨q̈²⟩)^¼ / √J — the
 //! inertia-matched ratio (with J = 0 the RMS falls with N and N* is the top of the range).
 
-use super::checks::{motor_checks, CheckId, MotorDemand, MotorSpec, Settings, BLANK_CHECKS};
+use super::checks::{motor_checks, MotorDemand, MotorSpec, Settings, BLANK_CHECKS};
 use serde::Serialize;
 
 /// Range and resolution of the study.
@@ -63,9 +63,9 @@ fn motor_pass(
 ) -> (bool, Option<&'static str>, f64) {
     let mut checks = BLANK_CHECKS;
     let (side, _) = motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut checks);
-    let failing = checks[..CheckId::Mass as usize]
+    let failing = checks
         .iter()
-        .filter(|c| c.rejects())
+        .filter(|c| c.id.is_motor() && c.rejects())
         .min_by(|a, b| {
             a.margin
                 .unwrap_or(f64::NEG_INFINITY)
