@@ -11,14 +11,10 @@
 use crate::error::CliError;
 use crate::report::{Cell, Report, Staged};
 use clap::{Args, Subcommand};
-use exoforge_study::core::control::config::{ControlConfig, ExperimentRun, Scenario};
-use exoforge_study::core::control::fit::{
-    bandwidths as fit_bandwidths, fit as fit_plant, PlantParameters,
-};
-use exoforge_study::core::control::ident::{BandwidthResult, PrbsSettings};
+use exoforge_study::core::control::config::{ExperimentRun, Scenario};
+use exoforge_study::core::control::ident::BandwidthResult;
 use exoforge_study::core::control::metrics::{GravityResidual, JointMetrics};
 use exoforge_study::core::control::sim::CHANNELS;
-use exoforge_study::core::control::ControlError;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -105,74 +101,20 @@ pub fn run(args: &ControlArgs) -> Result<Report, CliError> {
     }
 }
 
-fn read_config(path: &Path) -> Result<ControlConfig, CliError> {
-    Ok(exoforge_study::control::read_config(path)?)
-}
-
 fn load(path: &Path, force: bool) -> Result<Scenario, CliError> {
     Ok(exoforge_study::control::load_scenario(path, force)?)
 }
 
 fn fit(args: &FitArgs) -> Result<Report, CliError> {
-    let in_file = |e: ControlError| CliError::input(format!("{}: {e}", args.config.display()));
-    let config = read_config(&args.config)?;
-    let scenario = config.build(true).map_err(in_file)?;
-    let (Some(plan), Some(fit_cfg)) = (&scenario.bandwidth, &config.fit) else {
-        return Err(CliError::input(format!(
-            "{}: control fit needs a [bandwidth] table (the joint) and a [fit] table of targets",
-            args.config.display()
-        )));
-    };
-    if fit_cfg.targets.is_empty() {
-        return Err(CliError::input(format!(
-            "{}: fit.targets is empty; give rows {{ amplitude_Nm, bandwidth_3dB_Hz, bandwidth_90deg_Hz }}",
-            args.config.display()
-        )));
-    }
-    if !(4..=plan.settings.order).contains(&args.prbs_order) {
-        return Err(CliError::input(format!(
-            "--prbs-order {}; allowed: 4 to the file's bandwidth.prbs_order ({})",
-            args.prbs_order, plan.settings.order
-        )));
-    }
-    if !(5..=2000).contains(&args.max_evaluations) {
-        return Err(CliError::input(format!(
-            "--max-evaluations {}; allowed: 5 to 2000",
-            args.max_evaluations
-        )));
-    }
-    let joint = &scenario.simulator.joints()[plan.joint].name;
-    let actuator = config.joints[joint].actuator.clone();
-    let a = &config.actuators[&actuator];
-    let start = PlantParameters {
-        delay_s: a.delay_s,
-        valve_full_scale_v: a.valve_full_scale_v.unwrap_or(10.0),
-        valve_rated_flow_m3_per_s: a.valve_rated_flow_m3_per_s.unwrap_or(1e-4),
-        valve_overlap: a.valve_overlap.unwrap_or(0.0),
-    };
-    let search = PrbsSettings {
-        order: args.prbs_order,
-        periods: 2,
-        transient_periods: 1,
-        ..plan.settings
-    };
-    let targets = &fit_cfg.targets;
-    let result = fit_plant(
-        &config,
-        &actuator,
-        targets,
-        start,
-        &search,
-        args.max_evaluations,
-    )
-    .map_err(in_file)?;
+    let fitted =
+        exoforge_study::control::fit_plant(&args.config, args.prbs_order, args.max_evaluations)?;
+    let (actuator, targets, verified) = (&fitted.actuator, &fitted.targets, &fitted.verified);
+    let result = &fitted.result;
     let p = result.parameters;
-    let verified =
-        fit_bandwidths(&p.apply(&config, &actuator), targets, &plan.settings).map_err(in_file)?;
     let mut report = Report::new(
         format!(
             "{}: plant of {actuator} identified against the target bandwidths",
-            scenario.name
+            fitted.scenario_name
         ),
         [
             "amplitude_Nm",
@@ -187,7 +129,7 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
         .to_vec(),
     );
     let pct = |got: Option<f64>, want: f64| got.map(|g| 100.0 * (g / want - 1.0));
-    for (t, r) in targets.iter().zip(&verified) {
+    for (t, r) in targets.iter().zip(verified) {
         report.push(vec![
             t.amplitude_nm.into(),
             t.bandwidth_3db_hz.into(),
@@ -200,15 +142,19 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
     }
     report.note(format!(
         "targets: {}",
-        if fit_cfg.source.is_empty() {
+        if fitted.targets_source.is_empty() {
             "the file's [fit] table"
         } else {
-            &fit_cfg.source
+            &fitted.targets_source
         }
     ));
     report.note(format!(
         "Nelder–Mead over ln(delay_s, valve_full_scale_V, valve_rated_flow_m3_per_s, valve_overlap): {} evaluations (PRBS order {}, 2 periods), cost {:.4}; verified with the file's PRBS (order {}, {} periods)",
-        result.evaluations, search.order, result.cost, plan.settings.order, plan.settings.periods
+        result.evaluations,
+        fitted.search.order,
+        result.cost,
+        fitted.verification.order,
+        fitted.verification.periods
     ));
     report.note(format!(
         "fitted, for [actuator.{actuator}]: delay_s = {:.5}, valve_full_scale_V = {:.4}, valve_rated_flow_m3_per_s = {:.4e}, valve_overlap = {:.4}; torque_controller.estimated_delay_s = {:.5}",

@@ -1,11 +1,14 @@
 //! The control simulation of a scenario file (`control simulate`, the web page, Python): the
 //! file read and built once ([`exoforge_core::control::config`]), its cycloid experiments run,
 //! the RMS torque on each joint, the same runs without the weight support where the scenario
-//! has one (the support's relief), and the gravity-compensation residual. docs/control.md.
+//! has one (the support's relief), and the gravity-compensation residual; the torque-loop
+//! bandwidth (`control bandwidth`) and the plant's identification against target bandwidths
+//! (`control fit`). docs/control.md.
 
 use crate::error::StudyError;
 use exoforge_core::control::config::{BandwidthPlan, ControlConfig, ExperimentRun, Scenario};
-use exoforge_core::control::ident::{prbs_experiment, BandwidthResult};
+use exoforge_core::control::fit::{bandwidths, fit, BandwidthTarget, FitResult, PlantParameters};
+use exoforge_core::control::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
 use exoforge_core::control::metrics::{gravity_residual, GravityResidual};
 use exoforge_core::control::ControlError;
 use std::path::Path;
@@ -211,5 +214,102 @@ pub fn bandwidth(
         joint,
         plan,
         results,
+    })
+}
+
+/// A plant identification (`control fit`): what was fitted, against which targets, and the
+/// bandwidths the fitted plant gives with the file's own PRBS.
+#[derive(Debug)]
+pub struct PlantFit {
+    pub scenario_name: String,
+    /// The `[actuator.X]` fitted (the `[bandwidth]` joint's).
+    pub actuator: String,
+    pub targets: Vec<BandwidthTarget>,
+    /// Where the targets come from (the file's `[fit] source`, may be empty).
+    pub targets_source: String,
+    pub result: FitResult,
+    /// The search's PRBS (shorter) and the verification's (the file's).
+    pub search: PrbsSettings,
+    pub verification: PrbsSettings,
+    /// With the fitted parameters, one per target, the file's PRBS.
+    pub verified: Vec<BandwidthResult>,
+}
+
+/// Identifies the hydraulic plant of the scenario file `path` against its `[fit]` targets
+/// (`core::control::fit`: Nelder–Mead over the logarithms of the effective delay, the valve's
+/// full scale and rated flow, and the spool overlap), searching with PRBS order `prbs_order`
+/// and 2 periods, at most `max_evaluations` experiments, from the file's values; verified with
+/// the file's PRBS. docs/control.md §5.1.
+pub fn fit_plant(
+    path: &Path,
+    prbs_order: u32,
+    max_evaluations: usize,
+) -> Result<PlantFit, StudyError> {
+    let in_file = |e: ControlError| StudyError::input(format!("{}: {e}", path.display()));
+    let config = read_config(path)?;
+    let scenario = config.build(true).map_err(in_file)?;
+    let (Some(plan), Some(fit_cfg)) = (&scenario.bandwidth, &config.fit) else {
+        return Err(StudyError::input(format!(
+            "{}: control fit needs a [bandwidth] table (the joint) and a [fit] table of targets",
+            path.display()
+        )));
+    };
+    if fit_cfg.targets.is_empty() {
+        return Err(StudyError::input(format!(
+            "{}: fit.targets is empty; give rows {{ amplitude_Nm, bandwidth_3dB_Hz, bandwidth_90deg_Hz }}",
+            path.display()
+        )));
+    }
+    if !(4..=plan.settings.order).contains(&prbs_order) {
+        return Err(StudyError::input(format!(
+            "--prbs-order {prbs_order}; allowed: 4 to the file's bandwidth.prbs_order ({})",
+            plan.settings.order
+        )));
+    }
+    if !(5..=2000).contains(&max_evaluations) {
+        return Err(StudyError::input(format!(
+            "--max-evaluations {max_evaluations}; allowed: 5 to 2000"
+        )));
+    }
+    let joint = &scenario.simulator.joints()[plan.joint].name;
+    let actuator = config.joints[joint].actuator.clone();
+    let a = &config.actuators[&actuator];
+    let start = PlantParameters {
+        delay_s: a.delay_s,
+        valve_full_scale_v: a.valve_full_scale_v.unwrap_or(10.0),
+        valve_rated_flow_m3_per_s: a.valve_rated_flow_m3_per_s.unwrap_or(1e-4),
+        valve_overlap: a.valve_overlap.unwrap_or(0.0),
+    };
+    let search = PrbsSettings {
+        order: prbs_order,
+        periods: 2,
+        transient_periods: 1,
+        ..plan.settings
+    };
+    let targets = fit_cfg.targets.clone();
+    let result = fit(
+        &config,
+        &actuator,
+        &targets,
+        start,
+        &search,
+        max_evaluations,
+    )
+    .map_err(in_file)?;
+    let verified = bandwidths(
+        &result.parameters.apply(&config, &actuator),
+        &targets,
+        &plan.settings,
+    )
+    .map_err(in_file)?;
+    Ok(PlantFit {
+        scenario_name: scenario.name.clone(),
+        actuator,
+        targets,
+        targets_source: fit_cfg.source.clone(),
+        result,
+        search,
+        verification: plan.settings,
+        verified,
     })
 }
