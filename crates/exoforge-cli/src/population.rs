@@ -13,10 +13,10 @@ use crate::report::{Cell, Report, Staged};
 use clap::{Args, Subcommand, ValueEnum};
 use exoforge_study::core::anthropometry::{BspModel, Sex};
 use exoforge_study::core::gait::phases::DynamicsMode;
-use exoforge_study::core::population::coverage::{Capability, CHECKS};
+use exoforge_study::core::population::coverage::Capability;
 use exoforge_study::core::population::sample::Sampling;
 use exoforge_study::core::population::stats::{Accumulator, GroupStats, Summary};
-use exoforge_study::core::population::{metrics, SubjectResult, JOINTS, METRIC_NAMES};
+use exoforge_study::core::population::{metrics, SubjectResult, METRIC_NAMES};
 use exoforge_study::io::population_data::read_subjects;
 use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
@@ -290,69 +290,12 @@ fn capability(
                 .map_err(|e| CliError::input(format!("--actuators {e}")))?;
             let v: Value = serde_json::from_str(&text)
                 .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
-            capability_from_json(&v)
+            exoforge_study::population::capability_from_json(&v)
                 .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?
         }
     };
     cap.validate().map_err(CliError::input)?;
     Ok(Some(cap))
-}
-
-/// Find a `design` result's joints (objects with "joint" and "requirements") anywhere in `v`.
-fn find_design_joints<'a>(v: &'a Value, out: &mut Vec<&'a Value>) {
-    match v {
-        Value::Object(m) => {
-            if m.contains_key("joint") && m.contains_key("requirements") {
-                out.push(v);
-            } else {
-                m.values().for_each(|x| find_design_joints(x, out));
-            }
-        }
-        Value::Array(a) => a.iter().for_each(|x| find_design_joints(x, out)),
-        _ => {}
-    }
-}
-
-fn capability_from_json(v: &Value) -> Result<Capability, String> {
-    let mut limits = [[f64::INFINITY; 4]; 3];
-    let read = |obj: &Value, divide: f64, l: &mut [f64; 4]| -> Result<(), String> {
-        for (c, key) in CHECKS.iter().enumerate() {
-            if let Some(x) = obj.get(*key) {
-                let x = x
-                    .as_f64()
-                    .ok_or_else(|| format!("'{key}' is not a number"))?;
-                // Torques and powers are divided by the assistance fraction; speeds are not.
-                l[c] = if c == 2 { x } else { x / divide };
-            }
-        }
-        Ok(())
-    };
-    let mut joints = Vec::new();
-    find_design_joints(v, &mut joints);
-    if !joints.is_empty() {
-        for j in joints {
-            let name = j["joint"].as_str().unwrap_or("");
-            let Some(k) = JOINTS.iter().position(|n| *n == name) else {
-                continue;
-            };
-            let a = j
-                .get("assistance_fraction")
-                .and_then(Value::as_f64)
-                .filter(|a| *a > 0.0)
-                .unwrap_or(1.0);
-            read(&j["requirements"], a, &mut limits[k])?;
-        }
-    } else {
-        for (k, name) in JOINTS.iter().enumerate() {
-            if let Some(obj) = v.get(*name) {
-                read(obj, 1.0, &mut limits[k])?;
-            }
-        }
-    }
-    if limits.iter().flatten().all(|x| x.is_infinite()) {
-        return Err("no actuator limits found: expected {\"hip\": {\"peak_torque_Nm\": …, \"rms_torque_Nm\": …, \"peak_speed_radps\": …, \"peak_power_W\": …}, \"knee\": …, \"ankle\": …} or a design result".into());
-    }
-    Ok(Capability { limits })
 }
 
 /// The per-subject rows, written to a staged file (renamed into place when the run succeeds):

@@ -8,9 +8,9 @@
 use crate::study_args::{dynamics_mode, exo_spec};
 use crate::{detached, input_err, py_err, to_json};
 use exoforge_study::core::anthropometry::{BspModel, Sex};
-use exoforge_study::core::population::coverage::{Capability, CHECKS};
+use exoforge_study::core::population::coverage::Capability;
 use exoforge_study::core::population::sample::Sampling;
-use exoforge_study::core::population::{JOINTS, METRIC_NAMES};
+use exoforge_study::core::population::METRIC_NAMES;
 use exoforge_study::io::population_data::read_subjects;
 use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
@@ -93,30 +93,14 @@ fn check_coverage(share: f64) -> PyResult<()> {
     }
 }
 
-/// An actuator set from a dict-like JSON text `{joint: {check: limit}}` (the CLI's
-/// `--actuators` file without the design-result form).
+/// An actuator set from `{joint: {check: limit}}`: the study's reader of the CLI's
+/// `--actuators` file.
 fn capability_from_limits(
     limits: &BTreeMap<String, BTreeMap<String, f64>>,
 ) -> PyResult<Capability> {
-    let mut out = [[f64::INFINITY; 4]; 3];
-    for (joint, checks) in limits {
-        let j = JOINTS.iter().position(|n| n == joint).ok_or_else(|| {
-            input_err(format!(
-                "actuators: joint '{joint}'; allowed: {}",
-                JOINTS.join(", ")
-            ))
-        })?;
-        for (check, x) in checks {
-            let k = CHECKS.iter().position(|c| c == check).ok_or_else(|| {
-                input_err(format!(
-                    "actuators['{joint}']: '{check}'; allowed: {}",
-                    CHECKS.join(", ")
-                ))
-            })?;
-            out[j][k] = *x;
-        }
-    }
-    Ok(Capability { limits: out })
+    let v = serde_json::to_value(limits).map_err(|e| input_err(format!("actuators: {e}")))?;
+    exoforge_study::population::capability_from_json(&v)
+        .map_err(|e| input_err(format!("actuators: {e}")))
 }
 
 /// A population run (`exoforge population`), whole or shard `(I, N)`: `part` (the part file's

@@ -34,7 +34,7 @@ use exoforge_core::population::sample::{PopulationModel, Sampling, SexModel};
 use exoforge_core::population::similarity::SimilarReference;
 use exoforge_core::population::stats::PopulationStats;
 use exoforge_core::population::{
-    evaluate_subject, evaluate_subject_by_similarity, Scratch, Subject, SubjectResult,
+    evaluate_subject, evaluate_subject_by_similarity, Scratch, Subject, SubjectResult, JOINTS,
 };
 use exoforge_io::population_data::{stature_mass_rows, PopulationSource};
 use rayon::prelude::*;
@@ -459,4 +459,122 @@ pub fn run_population(
         threads: pool.current_num_threads(),
         elapsed_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Collects a design result's joints (objects with "joint" and "requirements") anywhere in `v`.
+fn design_joints<'a>(v: &'a serde_json::Value, out: &mut Vec<&'a serde_json::Value>) {
+    use serde_json::Value;
+    match v {
+        Value::Object(m) => {
+            if m.contains_key("joint") && m.contains_key("requirements") {
+                out.push(v);
+            } else {
+                m.values().for_each(|x| design_joints(x, out));
+            }
+        }
+        Value::Array(a) => a.iter().for_each(|x| design_joints(x, out)),
+        _ => {}
+    }
+}
+
+/// An actuator set from JSON, for the CLI's `--actuators FILE` and Python's `actuators=`:
+/// - a design result (`exoforge design --format json`, the study's one design JSON): each
+///   joint's requirements ÷ its assistance fraction for torques and powers (speeds as they are)
+///   — the whole-joint capability its drives were sized for;
+/// - or limits per joint, `{"hip": {"peak_torque_Nm": …, "rms_torque_Nm": …,
+///   "peak_speed_radps": …, "peak_power_W": …}, "knee": …, "ankle": …}`; an unknown joint or
+///   check is refused, a missing one is not limited.
+pub fn capability_from_json(v: &serde_json::Value) -> Result<Capability, String> {
+    use exoforge_core::population::coverage::CHECKS;
+    let mut limits = [[f64::INFINITY; 4]; 3];
+    let number = |x: &serde_json::Value, what: &str| {
+        x.as_f64()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("{what} = {x}: not a finite number"))
+    };
+    let mut joints = Vec::new();
+    design_joints(v, &mut joints);
+    if !joints.is_empty() {
+        for j in joints {
+            let name = j["joint"].as_str().unwrap_or("");
+            let Some(k) = JOINTS.iter().position(|n| *n == name) else {
+                continue;
+            };
+            let share = j
+                .get("assistance_fraction")
+                .and_then(serde_json::Value::as_f64)
+                .filter(|a| *a > 0.0)
+                .unwrap_or(1.0);
+            for (c, key) in CHECKS.iter().enumerate() {
+                if let Some(x) = j["requirements"].get(*key) {
+                    let x = number(x, &format!("{name}.requirements.{key}"))?;
+                    // Torques and powers scale with the assistance; speeds do not.
+                    limits[k][c] = if *key == "peak_speed_radps" {
+                        x
+                    } else {
+                        x / share
+                    };
+                }
+            }
+        }
+    } else {
+        let Some(map) = v.as_object() else {
+            return Err("expected an object {\"hip\": {…}, \"knee\": {…}, \"ankle\": {…}} or a design result".into());
+        };
+        for (joint, checks) in map {
+            let k = JOINTS
+                .iter()
+                .position(|n| n == joint)
+                .ok_or_else(|| format!("joint '{joint}'; allowed: {}", JOINTS.join(", ")))?;
+            let Some(checks) = checks.as_object() else {
+                return Err(format!("'{joint}': expected an object of limits"));
+            };
+            for (check, x) in checks {
+                let c = CHECKS
+                    .iter()
+                    .position(|n| n == check)
+                    .ok_or_else(|| format!("{joint}.{check}; allowed: {}", CHECKS.join(", ")))?;
+                limits[k][c] = number(x, &format!("{joint}.{check}"))?;
+            }
+        }
+    }
+    if limits.iter().flatten().all(|x| x.is_infinite()) {
+        return Err("no actuator limits found: expected {\"hip\": {\"peak_torque_Nm\": …, \"rms_torque_Nm\": …, \"peak_speed_radps\": …, \"peak_power_W\": …}, \"knee\": …, \"ankle\": …} or a design result".into());
+    }
+    Ok(Capability { limits })
+}
+
+#[cfg(test)]
+mod capability_tests {
+    use super::capability_from_json;
+    use serde_json::json;
+
+    #[test]
+    fn a_design_result_is_its_requirements_over_the_assistance_and_limits_are_checked() {
+        // A design joint at 30 % assistance: 30 N·m peak and 12 W power were 30 % of the joint's,
+        // the speed is the joint's own.
+        let design = json!({"metadata": {"joints": [{"joint": "ankle", "assistance_fraction": 0.3,
+            "requirements": {"peak_torque_Nm": 30.0, "rms_torque_Nm": 12.0,
+                             "peak_speed_radps": 4.5, "peak_power_W": 90.0}}]}});
+        let c = capability_from_json(&design).unwrap();
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12 * b;
+        assert!(close(c.limits[2][0], 100.0) && close(c.limits[2][1], 40.0));
+        assert!(close(c.limits[2][2], 4.5) && close(c.limits[2][3], 300.0));
+        assert!(
+            c.limits[0].iter().all(|x| x.is_infinite()),
+            "hip not given: not limited"
+        );
+        let plain = json!({"hip": {"peak_torque_Nm": 90.0}, "knee": {"peak_power_W": 150.0}});
+        let c = capability_from_json(&plain).unwrap();
+        assert_eq!((c.limits[0][0], c.limits[1][3]), (90.0, 150.0));
+        let e = capability_from_json(&json!({"elbow": {}})).unwrap_err();
+        assert!(e.contains("elbow") && e.contains("hip, knee, ankle"), "{e}");
+        let e = capability_from_json(&json!({"hip": {"torque": 1.0}})).unwrap_err();
+        assert!(
+            e.contains("hip.torque") && e.contains("peak_torque_Nm"),
+            "{e}"
+        );
+        let e = capability_from_json(&json!({"hip": {"peak_torque_Nm": "a lot"}})).unwrap_err();
+        assert!(e.contains("hip.peak_torque_Nm"), "{e}");
+    }
 }
