@@ -232,8 +232,14 @@ pub async fn hydraulics(State(s): State<Shared>) -> Response {
     let r = blocking(move || -> Result<String, String> {
         let cat = catalog.open().map_err(|e| e.to_string())?;
         let model = &cur.design.model;
+        let demand = model.hydraulic_demand().map_err(|e| e.to_string())?;
+        let inputs = LegInputs {
+            geometry: None,
+            pressure_mpa: None,
+            rotary_at_every_joint: false,
+        };
         let leg = model
-            .hydraulic(&LegInputs { geometry: None, pressure_mpa: None, rotary_at_every_joint: false }, &cat)
+            .hydraulic(&demand, &inputs, &cat)
             .map_err(|e| e.to_string())?;
         let mut h = format!("<h2>Hydraulics</h2><p>supply {:.2} MPa; bundled leg layout (data/examples/hydraulic_leg.toml); demand: the design's actuator torque.</p>", leg.supply_pa / 1e6);
         h += "<table class=\"data\"><thead><tr><th>joint</th><th>kind</th><th>stroke (mm)</th><th>peak piston velocity (m/s)</th><th>peak pressure (MPa)</th><th>peak flow (L/min)</th><th>peak power (W)</th><th>source</th></tr></thead><tbody>";

@@ -725,14 +725,18 @@ impl crate::study::Prepared {
     }
 }
 
+/// The demand a hydraulic design sizes for, computed once: the design joints' profiles
+/// (assistance fraction and safety factor applied, the exoskeleton's frame and payload on the
+/// model, no actuator masses), their torques per sample (hip, knee, ankle) and the leg worn.
+pub struct HydraulicDemand {
+    pub profiles: Vec<exoforge_core::sizing::JointProfile>,
+    tau: Vec<[f64; 3]>,
+    chain: SagittalChain,
+}
+
 impl crate::design::DesignModel {
-    /// Hydraulic actuators for the design joints' demand (assistance fraction and safety
-    /// factor applied, the exoskeleton's frame and payload on the model, no actuator masses).
-    pub fn hydraulic(
-        &self,
-        inputs: &LegInputs,
-        catalog: &Catalog,
-    ) -> Result<LegHydraulics, StudyError> {
+    /// The demand of [`HydraulicDemand`].
+    pub fn hydraulic_demand(&self) -> Result<HydraulicDemand, StudyError> {
         let exo = self.exo_with(&vec![None; self.joints.len()]);
         let profiles = self.profiles(&self.torques(Some(&exo))?)?;
         let n = self.prepared.cycle.len();
@@ -742,9 +746,31 @@ impl crate::design::DesignModel {
                 tau[i][j.index] = *t;
             }
         }
-        let [q, qd, _] = self.prepared.joint_kinematics();
         let chain = self.prepared.leg_with(Some(&exo))?;
+        Ok(HydraulicDemand {
+            profiles,
+            tau,
+            chain,
+        })
+    }
+
+    /// Hydraulic actuators for the design joints' `demand`.
+    pub fn hydraulic(
+        &self,
+        demand: &HydraulicDemand,
+        inputs: &LegInputs,
+        catalog: &Catalog,
+    ) -> Result<LegHydraulics, StudyError> {
+        let [q, qd, _] = self.prepared.joint_kinematics();
         let joints: Vec<usize> = self.joints.iter().map(|j| j.index).collect();
-        evaluate_leg(&chain, &q, &qd, &tau, inputs, catalog, &joints)
+        evaluate_leg(
+            &demand.chain,
+            &q,
+            &qd,
+            &demand.tau,
+            inputs,
+            catalog,
+            &joints,
+        )
     }
 }

@@ -217,10 +217,12 @@ fn hydraulic_summary_energy_flow_and_budget_follow_from_the_evaluation() {
         pressure_mpa: None,
         rotary_at_every_joint: false,
     };
-    let leg = model.hydraulic(&inputs, &catalog).unwrap();
+    let demand = model.hydraulic_demand().unwrap();
+    let leg = model.hydraulic(&demand, &inputs, &catalog).unwrap();
     let w = &model.prepared.cycle.weight_s;
     let rotary = model
         .hydraulic(
+            &demand,
             &LegInputs {
                 rotary_at_every_joint: true,
                 ..inputs
@@ -228,9 +230,7 @@ fn hydraulic_summary_energy_flow_and_budget_follow_from_the_evaluation() {
             &catalog,
         )
         .unwrap();
-    let s = model
-        .hydraulic_summary(&leg, Some(&rotary), &EnergyOptions::default())
-        .unwrap();
+    let s = model.hydraulic_summary(&demand, &leg, Some(&rotary), &EnergyOptions::default());
     // The other technology at every joint: a rotary vane motor for the same demand, its supply
     // energy p_s × D ∮|q̇| dt.
     for (j, r) in s.joints.iter().zip(&rotary.joints) {

@@ -36,7 +36,8 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
         pressure_mpa: args.pressure_mpa,
         rotary_at_every_joint: false,
     };
-    let leg = model.hydraulic(&inputs, &catalog)?;
+    let demand = model.hydraulic_demand()?;
+    let leg = model.hydraulic(&demand, &inputs, &catalog)?;
     let title = format!(
         "Hydraulic design: {} on {}",
         model.exo.name,
@@ -44,14 +45,19 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
     );
     // The other technology for the same demand: a rotary vane motor on every joint's axis.
     let rotary = model.hydraulic(
+        &demand,
         &LegInputs {
             rotary_at_every_joint: true,
             ..inputs
         },
         &catalog,
     )?;
-    let practitioner =
-        model.hydraulic_summary(&leg, Some(&rotary), &EnergyOptions::from_file(&cfg)?)?;
+    let practitioner = model.hydraulic_summary(
+        &demand,
+        &leg,
+        Some(&rotary),
+        &EnergyOptions::from_file(&cfg)?,
+    );
     let lines = summary_lines(&practitioner);
     let mut r = summary_report(&title, &leg);
     if let Some(path) = &args.report {

@@ -14,8 +14,7 @@
 
 use super::summary::{frame_items, payload_item, EnergyOptions, MassItem, ENERGY_DENSITY_SOURCE};
 use super::DesignModel;
-use crate::error::StudyError;
-use crate::hydraulic::{JointResult, LegHydraulics};
+use crate::hydraulic::{HydraulicDemand, JointResult, LegHydraulics};
 use serde::Serialize;
 
 /// One joint's actuator and its energy per stride (one leg).
@@ -141,18 +140,18 @@ fn size_text(j: &JointResult) -> String {
 }
 
 impl DesignModel {
-    /// The practitioner's summary of the hydraulic evaluation `leg` of this design, with
-    /// `alternative` the same demand on the other technology (evaluated with
+    /// The practitioner's summary of the hydraulic evaluation `leg` of this design's `demand`,
+    /// with `alternative` the same demand on the other technology (evaluated with
     /// `LegInputs::rotary_at_every_joint`).
     pub fn hydraulic_summary(
         &self,
+        demand: &HydraulicDemand,
         leg: &LegHydraulics,
         alternative: Option<&LegHydraulics>,
         options: &EnergyOptions,
-    ) -> Result<HydraulicSummary, StudyError> {
-        // The demand the evaluation sized for (frame and payload on the model, no actuators).
+    ) -> HydraulicSummary {
         let exo = self.exo_with(&vec![None; self.joints.len()]);
-        let profiles = self.profiles(&self.torques(Some(&exo))?)?;
+        let profiles = &demand.profiles;
         let weight = &self.prepared.cycle.weight_s;
         let period: f64 = weight.iter().sum();
         let time = self.prepared.motion.stride_time_s();
@@ -166,7 +165,7 @@ impl DesignModel {
                 let positive = self
                     .joints
                     .iter()
-                    .zip(&profiles)
+                    .zip(profiles)
                     .find(|(d, _)| d.name == j.name)
                     .map_or(0.0, |(_, p)| p.requirements().positive_work_j);
                 let (mut volume, mut load) = (0.0, 0.0);
@@ -231,7 +230,7 @@ impl DesignModel {
             "battery: the supply's hydraulic energy only — pump, motor and driver losses are not in the catalog: a lower bound".into(),
             "mass: no sourced cylinder, hose, valve or pump masses (the catalog has no cylinder rows): the actuators are not in the budget nor on the model (the demand carries the frame and payload only)".into(),
         ];
-        Ok(HydraulicSummary {
+        HydraulicSummary {
             joints,
             supply_pa: ps,
             stride_duration_s: period,
@@ -252,7 +251,7 @@ impl DesignModel {
             known_worn_mass_kg,
             payload_kg,
             notes,
-        })
+        }
     }
 }
 
