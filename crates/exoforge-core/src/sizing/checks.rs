@@ -559,18 +559,70 @@ fn envelope(m: &MotorSpec, u: f64) -> Option<(f64, f64, &'static str)> {
     Some((ts, w0, note))
 }
 
+/// Samples per [`SampleLanes`]: the width of the independent maxima in [`MotorDemand::side`].
+const LANES: usize = 4;
+
+/// Four consecutive samples side by side, one per lane, so that the per-sample pass runs as
+/// packed arithmetic with its maxima in registers. Past the last sample the lanes are zero: a
+/// zero sample adds |0| to maxima that start at 0, so the padding changes nothing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct SampleLanes {
+    /// Joint torque where the motor drives it (τq̇ ≥ 0), else 0 (N·m).
+    driving_nm: [f64; LANES],
+    /// Joint torque where the joint back-drives the motor (τq̇ < 0), else 0 (N·m).
+    driven_nm: [f64; LANES],
+    acceleration_radps2: [f64; LANES],
+    velocity_radps: [f64; LANES],
+}
+
+impl SampleLanes {
+    /// `samples` (τᵈ, τᵇ, q̈, q̇) four to a lane, the last lane padded with zeros.
+    fn pack(samples: impl ExactSizeIterator<Item = [f64; 4]>) -> Vec<SampleLanes> {
+        let mut lanes = vec![SampleLanes::default(); samples.len().div_ceil(LANES)];
+        for (i, [td, tb, a, v]) in samples.enumerate() {
+            let (lane, k) = (&mut lanes[i / LANES], i % LANES);
+            lane.driving_nm[k] = td;
+            lane.driven_nm[k] = tb;
+            lane.acceleration_radps2[k] = a;
+            lane.velocity_radps[k] = v;
+        }
+        lanes
+    }
+}
+
+/// The samples at which the maxima of [`MotorDemand::side`] can occur. Both maxima are of
+/// |u·x| with nonnegative weights u over the points x = (τᵈ, q̈, q̇) of the driving samples —
+/// |τ_m| = |d·τᵈ + I·q̈| and |τ_m/T_s + ω_m/ω₀| = |(d/T_s)·τᵈ + (I/T_s)·q̈ + (N/ω₀)·q̇|, every
+/// weight ≥ 0 — and of x = (τᵇ, q̈, q̇) over the back-driven ones. max u·x over a set, u ≥ 0, is
+/// attained at a point no other point dominates (≥ in every coordinate, > in one: among the
+/// maximisers, one undominated by the others is undominated by all), and max −u·x at one
+/// dominating none; so only those samples are kept, and the maxima over them are the maxima
+/// over all, exactly (the same products of the same numbers). Returns indices in sample order.
+fn undominated(points: &[[f64; 3]]) -> Vec<usize> {
+    let dominates = |q: &[f64; 3], p: &[f64; 3]| {
+        q.iter().zip(p).all(|(a, b)| a >= b) && q.iter().zip(p).any(|(a, b)| a > b)
+    };
+    (0..points.len())
+        .filter(|&i| {
+            let p = &points[i];
+            !points.iter().any(|q| dominates(q, p)) || !points.iter().any(|q| dominates(p, q))
+        })
+        .collect()
+}
+
 /// What the motor checks need of a joint's demand, prepared once per demand so that each
-/// motor × gearbox costs one branch-free pass over the samples. With the driving/back-driven
-/// split fixed by the joint (τq̇ ≥ 0 drives the motor), the motor torque is
-/// τ_m,i = d·τᵈᵢ + e·τᵇᵢ + I·q̈ᵢ (d = 1/(Nη), e = η/N, I = J·N; τᵈ, τᵇ the driving and back-driven
-/// parts of τ, disjoint), so its mean square is a quadratic form in (d, e, I) over six sums,
-/// and the peak speed is N·max|q̇|.
+/// motor × gearbox costs one branch-free pass over the few samples where its maxima can occur.
+/// With the driving/back-driven split fixed by the joint (τq̇ ≥ 0 drives the motor), the motor
+/// torque is τ_m,i = d·τᵈᵢ + e·τᵇᵢ + I·q̈ᵢ (d = 1/(Nη), e = η/N, I = J·N; τᵈ, τᵇ the driving
+/// and back-driven parts of τ, disjoint), so its mean square is a quadratic form in (d, e, I)
+/// over six sums, and the peak speed is N·max|q̇|.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotorDemand {
-    driving_nm: Vec<f64>,
-    driven_nm: Vec<f64>,
-    acceleration_radps2: Vec<f64>,
-    velocity_radps: Vec<f64>,
+    /// Every sample.
+    all: Vec<SampleLanes>,
+    /// The samples where the maxima can occur for nonnegative weights ([`undominated`]).
+    extreme: Vec<SampleLanes>,
+    extreme_count: usize,
     /// Σw, Σwτᵈ², Σwτᵇ², Σwq̈², Σwτᵈq̈, Σwτᵇq̈.
     sums: [f64; 6],
     max_speed_radps: f64,
@@ -582,7 +634,7 @@ pub struct MotorDemand {
 impl MotorDemand {
     pub fn of(p: &JointProfile) -> Self {
         let n = p.len();
-        let (mut driving_nm, mut driven_nm) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let mut samples = Vec::with_capacity(n);
         let mut sums = [0.0; 6];
         let mut max_speed_radps = 0.0f64;
         for i in 0..n {
@@ -593,8 +645,7 @@ impl MotorDemand {
                 p.weight_s[i],
             );
             let (td, tb) = if t * v >= 0.0 { (t, 0.0) } else { (0.0, t) };
-            driving_nm.push(td);
-            driven_nm.push(tb);
+            samples.push([td, tb, a, v]);
             sums[0] += w;
             sums[1] += w * td * td;
             sums[2] += w * tb * tb;
@@ -603,17 +654,36 @@ impl MotorDemand {
             sums[5] += w * tb * a;
             max_speed_radps = max_speed_radps.max(v.abs());
         }
+        // Undominated within each of the two sets (driving, back-driven), in sample order.
+        let driving = |x: &[f64; 4]| x[1] == 0.0;
+        let mut keep = Vec::new();
+        for side in [true, false] {
+            let members: Vec<usize> = (0..n).filter(|&i| driving(&samples[i]) == side).collect();
+            let points: Vec<[f64; 3]> = members
+                .iter()
+                .map(|&i| {
+                    let [td, tb, a, v] = samples[i];
+                    [if side { td } else { tb }, a, v]
+                })
+                .collect();
+            keep.extend(undominated(&points).into_iter().map(|k| members[k]));
+        }
+        keep.sort_unstable();
         MotorDemand {
-            driving_nm,
-            driven_nm,
-            acceleration_radps2: p.acceleration_radps2.clone(),
-            velocity_radps: p.velocity_radps.clone(),
+            all: SampleLanes::pack(samples.iter().copied()),
+            extreme: SampleLanes::pack(keep.iter().map(|&i| samples[i])),
+            extreme_count: keep.len(),
             sums,
             max_speed_radps,
             hold_torque_nm: p.hold_torque_nm,
             limb_inertia_kgm2: p.limb_inertia_kgm2,
             backdriven_in_swing: p.backdriven_in_swing,
         }
+    }
+
+    /// How many samples the maxima are taken over (of [`JointProfile::len`]).
+    pub fn extreme_samples(&self) -> usize {
+        self.extreme_count
     }
 
     /// (Σw, Σw c², Σw q̈²) with cᵢ = τᵢ/η driving, τᵢη back-driven: the ratio study's moments.
@@ -640,24 +710,25 @@ impl MotorDemand {
             + 2.0 * inertial * (d * s_da + e * s_ba);
         // |τ_m/T_s + ω_m/ω₀| with ω_m = N q̇: b = N/ω₀.
         let (a, b) = env.map_or((0.0, 0.0), |(ts, w0)| (1.0 / ts, n / w0));
-        // Four independent maxima (no loop-carried chain through one accumulator); `bigger`
-        // is one maxsd (the inputs are finite: JointProfile::new checks them).
+        // Independent maxima per lane (no loop-carried chain through one accumulator);
+        // `bigger` is one maxpd (the inputs are finite: JointProfile::new checks them).
         let bigger = |m: f64, x: f64| if x > m { x } else { m };
-        let (mut peak, mut envelope) = ([0.0f64; 4], [0.0f64; 4]);
-        let samples = self
-            .driving_nm
-            .chunks(4)
-            .zip(self.driven_nm.chunks(4))
-            .zip(self.acceleration_radps2.chunks(4))
-            .zip(self.velocity_radps.chunks(4));
-        for (((td, tb), acc), v) in samples {
-            for k in 0..td.len() {
-                let tm = d * td[k] + e * tb[k] + inertial * acc[k];
+        let (mut peak, mut envelope) = ([0.0f64; LANES], [0.0f64; LANES]);
+        // Every weight ≥ 0 (as it is for any physical drive): the undominated samples suffice.
+        let lanes = if d >= 0.0 && e >= 0.0 && inertial >= 0.0 && a >= 0.0 && b >= 0.0 {
+            &self.extreme
+        } else {
+            &self.all
+        };
+        for s in lanes {
+            for k in 0..LANES {
+                let tm =
+                    d * s.driving_nm[k] + e * s.driven_nm[k] + inertial * s.acceleration_radps2[k];
                 peak[k] = bigger(peak[k], tm.abs());
-                envelope[k] = bigger(envelope[k], (a * tm + b * v[k]).abs());
+                envelope[k] = bigger(envelope[k], (a * tm + b * s.velocity_radps[k]).abs());
             }
         }
-        let max4 = |v: [f64; 4]| bigger(bigger(v[0], v[1]), bigger(v[2], v[3]));
+        let max4 = |v: [f64; LANES]| bigger(bigger(v[0], v[1]), bigger(v[2], v[3]));
         MotorSide {
             rms_torque_nm: (sum_t2.max(0.0) / sw).sqrt(),
             peak_torque_nm: max4(peak),
@@ -672,8 +743,30 @@ impl MotorDemand {
     }
 }
 
-/// The motor checks (indices < `CheckId::Mass`) at ratio `n`, efficiency `eta` and gearbox input
-/// inertia `j_gear`; returns the motor-side figures and the reflected inertia.
+/// Where checks go as they are made: every [`Check`] in full (an evaluation, a report), or only
+/// what a ranking needs of them (a [`Verdict`]). One set of rules feeds both; the verdict's
+/// instance never stores the text.
+pub(crate) trait CheckSink {
+    fn put(&mut self, c: Check);
+}
+
+impl CheckSink for [Check; CHECK_COUNT] {
+    #[inline]
+    fn put(&mut self, c: Check) {
+        self[c.id as usize] = c;
+    }
+}
+
+impl CheckSink for Verdict {
+    #[inline]
+    fn put(&mut self, c: Check) {
+        *self = self.and(Verdict::single(c.id as usize, &c));
+    }
+}
+
+/// Every motor check ([`CheckId::is_motor`]), each put into `sink` once, at ratio `n`,
+/// efficiency `eta` and gearbox input inertia `j_gear`; returns the motor-side figures and the
+/// reflected inertia.
 pub(crate) fn motor_checks(
     p: &MotorDemand,
     m: &MotorSpec,
@@ -681,13 +774,13 @@ pub(crate) fn motor_checks(
     eta: f64,
     j_gear: f64,
     s: &Settings,
-    checks: &mut [Check; CHECK_COUNT],
+    sink: &mut impl CheckSink,
 ) -> (MotorSide, Option<f64>) {
     use CheckId::*;
     let rotor = m.rotor_inertia_kgm2;
     let j_total = rotor.unwrap_or(0.0) + j_gear;
     let reflected = rotor.map(|j| (j + j_gear) * n * n);
-    checks[RotorInertia as usize] = match (reflected, s.rotor_inertia_policy) {
+    sink.put(match (reflected, s.rotor_inertia_policy) {
         (Some(r), _) => match p.limb_inertia_kgm2 {
             Some(limb) => Check {
                 note: "limit = max_reflected_inertia_ratio × the limb's own inertia about the joint (everything distal, limb straight)",
@@ -712,19 +805,19 @@ pub(crate) fn motor_checks(
             note: "rotor inertia taken as 0 (policy: ignore): optimistic",
             ..missing(RotorInertia, "rotor_inertia_kgm2", false)
         },
-    };
+    });
     let env = envelope(m, s.supply_voltage_v);
     let side = p.side(n, eta, j_total, env.map(|(t, w, _)| (t, w)));
-    checks[MotorRmsTorque as usize] = match m.continuous_torque_nm {
+    sink.put(match m.continuous_torque_nm {
         Some(limit) => upper(MotorRmsTorque, side.rms_torque_nm, limit),
         None => missing(
             MotorRmsTorque,
             "nominal_torque_Nm or continuous_stall_torque_Nm",
             true,
         ),
-    };
+    });
     let stall_limit = m.stall_torque_nm.map(|t| s.stall_torque_fraction * t);
-    checks[MotorPeakTorque as usize] = match (stall_limit, m.peak_torque_nm) {
+    sink.put(match (stall_limit, m.peak_torque_nm) {
         (Some(a), Some(b)) => upper(MotorPeakTorque, side.peak_torque_nm, a.min(b)),
         (Some(a), None) => upper(MotorPeakTorque, side.peak_torque_nm, a),
         (None, Some(b)) => Check {
@@ -732,16 +825,16 @@ pub(crate) fn motor_checks(
             ..upper(MotorPeakTorque, side.peak_torque_nm, b)
         },
         (None, None) => missing(MotorPeakTorque, "stall_torque_Nm or peak_torque_Nm", true),
-    };
-    checks[DriverCurrentLimit as usize] = match m.torque_constant_nm_per_a {
+    });
+    sink.put(match m.torque_constant_nm_per_a {
         Some(kt) => upper(
             DriverCurrentLimit,
             side.peak_torque_nm,
             s.driver_current_limit_a * kt,
         ),
         None => missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false),
-    };
-    checks[TorqueSpeedEnvelope as usize] = match env {
+    });
+    sink.put(match env {
         Some((_, _, note)) => Check {
             note,
             ..upper(TorqueSpeedEnvelope, side.envelope, 1.0)
@@ -751,22 +844,22 @@ pub(crate) fn motor_checks(
             "nominal_voltage_V with stall_torque_Nm (or peak_torque_Nm) and no_load_speed_radps, or torque_constant_Nm_per_A and terminal_resistance_ohm",
             true,
         ),
-    };
-    checks[MotorMaxSpeed as usize] = match m.max_speed_radps {
+    });
+    sink.put(match m.max_speed_radps {
         Some(limit) => upper(MotorMaxSpeed, side.peak_speed_radps, limit),
         None => Check {
             note: "no maximum permissible speed in the catalog (the envelope bounds the speed by the no-load speed)",
             ..missing(MotorMaxSpeed, "max_speed_radps", false)
         },
-    };
-    checks[HoldTorque as usize] = match m.continuous_torque_nm {
+    });
+    sink.put(match m.continuous_torque_nm {
         Some(limit) => upper(HoldTorque, side.hold_torque_nm, limit),
         None => missing(
             HoldTorque,
             "nominal_torque_Nm or continuous_stall_torque_Nm",
             true,
         ),
-    };
+    });
     let thermal = (|| {
         Some((
             m.torque_constant_nm_per_a?,
@@ -781,16 +874,13 @@ pub(crate) fn motor_checks(
         Some((kt, r, rth, tmax)) => {
             let ta = s.ambient_temperature_k;
             let t = winding_temperature_k(side.rms_torque_nm / kt, r, rth, ta);
-            checks[WindingTemperature as usize] = temperature(WindingTemperature, t, tmax, ta);
+            sink.put(temperature(WindingTemperature, t, tmax, ta));
             let t = winding_temperature_k(side.hold_torque_nm / kt, r, rth, ta);
-            checks[HoldWindingTemperature as usize] =
-                temperature(HoldWindingTemperature, t, tmax, ta);
+            sink.put(temperature(HoldWindingTemperature, t, tmax, ta));
         }
         None => {
-            checks[WindingTemperature as usize] =
-                missing(WindingTemperature, thermal_fields, false);
-            checks[HoldWindingTemperature as usize] =
-                missing(HoldWindingTemperature, thermal_fields, false);
+            sink.put(missing(WindingTemperature, thermal_fields, false));
+            sink.put(missing(HoldWindingTemperature, thermal_fields, false));
         }
     }
     (side, reflected)
@@ -809,6 +899,35 @@ pub fn evaluate(
     evaluate_with(&MotorDemand::of(p), req, motor, gearbox, s)
 }
 
+/// The drivetrain through `gearbox` (or a motor's integrated gear): ratio, efficiency (with
+/// whether it was assumed) and the gearbox's input inertia.
+fn drivetrain(gearbox: Option<&GearboxSpec>, s: &Settings) -> (f64, f64, bool, f64) {
+    match gearbox {
+        Some(g) => (
+            g.ratio,
+            g.efficiency.unwrap_or(s.default_gear_efficiency),
+            g.efficiency.is_none(),
+            g.input_inertia_kgm2.unwrap_or(0.0),
+        ),
+        None => (1.0, 1.0, false, 0.0),
+    }
+}
+
+/// The mass check: known or not (the mass-feedback loop needs it).
+fn mass_check(mass_kg: Option<f64>) -> Check {
+    match mass_kg {
+        Some(m) => Check {
+            value: Some(m),
+            status: CheckStatus::Pass,
+            ..Check::blank(CheckId::Mass)
+        },
+        None => Check {
+            note: "the mass-feedback loop needs the actuator's mass",
+            ..missing(CheckId::Mass, "mass_kg (motor or gearbox)", true)
+        },
+    }
+}
+
 /// [`evaluate`] against a demand prepared once ([`MotorDemand::of`] the same profile as `req`).
 pub fn evaluate_with(
     p: &MotorDemand,
@@ -819,28 +938,10 @@ pub fn evaluate_with(
 ) -> Evaluation {
     use CheckId::*;
     let mut checks = BLANK_CHECKS;
-    let (n, eta, eta_assumed, j_gear) = match gearbox {
-        Some(g) => (
-            g.ratio,
-            g.efficiency.unwrap_or(s.default_gear_efficiency),
-            g.efficiency.is_none(),
-            g.input_inertia_kgm2.unwrap_or(0.0),
-        ),
-        None => (1.0, 1.0, false, 0.0),
-    };
+    let (n, eta, eta_assumed, j_gear) = drivetrain(gearbox, s);
     let (side, reflected) = motor_checks(p, motor, n, eta, j_gear, s, &mut checks);
     let mass = combination_mass_kg(motor, gearbox, s);
-    checks[Mass as usize] = match mass {
-        Some(m) => Check {
-            value: Some(m),
-            status: CheckStatus::Pass,
-            ..Check::blank(Mass)
-        },
-        None => Check {
-            note: "the mass-feedback loop needs the actuator's mass",
-            ..missing(Mass, "mass_kg (motor or gearbox)", true)
-        },
-    };
+    checks.put(mass_check(mass));
     if let Some(g) = gearbox {
         gear_checks(req, g, s, &mut checks);
         if eta_assumed {
@@ -862,6 +963,92 @@ pub fn evaluate_with(
         rms_motor_torque_nm: side.rms_torque_nm,
         peak_motor_torque_nm: side.peak_torque_nm,
         peak_motor_speed_radps: side.peak_speed_radps,
+    }
+}
+
+/// What a ranking needs of a set of checks: which rejected the candidate (bit k:
+/// `CheckId::ALL[k]`) and the smallest margin of those that ran. Verdicts of disjoint sets of
+/// checks combine with [`Verdict::and`] into the candidate's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Verdict {
+    pub rejected_by: u32,
+    /// +∞ when no check of the set ran.
+    pub min_margin: f64,
+}
+
+impl Verdict {
+    /// Of no check.
+    pub(crate) const NONE: Verdict = Verdict {
+        rejected_by: 0,
+        min_margin: f64::INFINITY,
+    };
+
+    /// Of every check in `checks` (blank ones add nothing).
+    pub(crate) fn of(checks: &[Check; CHECK_COUNT]) -> Self {
+        checks
+            .iter()
+            .enumerate()
+            .fold(Self::NONE, |v, (k, c)| v.and(Self::single(k, c)))
+    }
+
+    /// Of the one check `c`, at index `k` of [`CheckId::ALL`].
+    fn single(k: usize, c: &Check) -> Self {
+        Verdict {
+            rejected_by: if c.rejects() { 1 << k } else { 0 },
+            min_margin: match (c.status, c.margin) {
+                (CheckStatus::Pass | CheckStatus::Fail, Some(m)) => m,
+                _ => f64::INFINITY,
+            },
+        }
+    }
+
+    /// Both sets' checks together.
+    pub(crate) fn and(self, other: Verdict) -> Verdict {
+        Verdict {
+            rejected_by: self.rejected_by | other.rejected_by,
+            min_margin: self.min_margin.min(other.min_margin),
+        }
+    }
+}
+
+/// The verdict of `gearbox`'s own checks against the joint's requirements. They depend on the
+/// gearbox alone, so a selection computes them once per gearbox, not per motor × gearbox.
+pub(crate) fn gear_verdict(req: &Requirements, gearbox: &GearboxSpec, s: &Settings) -> Verdict {
+    let mut checks = BLANK_CHECKS;
+    gear_checks(req, gearbox, s, &mut checks);
+    Verdict::of(&checks)
+}
+
+/// One candidate as a ranking sees it: [`evaluate_with`] reduced to its verdict and figures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Summary {
+    pub ratio: f64,
+    pub mass_kg: Option<f64>,
+    pub price: Option<f64>,
+    pub rms_motor_torque_nm: f64,
+    pub verdict: Verdict,
+}
+
+/// [`evaluate_with`] summarised — the same checks, made by the same rules, kept only as their
+/// verdict; the gearbox's come as its [`gear_verdict`].
+pub(crate) fn summarise_with(
+    p: &MotorDemand,
+    motor: &MotorSpec,
+    gearbox: Option<(&GearboxSpec, Verdict)>,
+    s: &Settings,
+) -> Summary {
+    let g = gearbox.map(|(g, _)| g);
+    let (n, eta, _, j_gear) = drivetrain(g, s);
+    let mut verdict = gearbox.map_or(Verdict::NONE, |(_, v)| v);
+    let (side, _) = motor_checks(p, motor, n, eta, j_gear, s, &mut verdict);
+    let mass_kg = combination_mass_kg(motor, g, s);
+    verdict.put(mass_check(mass_kg));
+    Summary {
+        ratio: n,
+        mass_kg,
+        price: combination_price(motor, g),
+        rms_motor_torque_nm: side.rms_torque_nm,
+        verdict,
     }
 }
 
@@ -1026,12 +1213,24 @@ mod tests {
         )
         .unwrap();
         let d = MotorDemand::of(&p);
-        for (ratio, eta, j, env) in [
-            (1.0, 1.0, 5e-4, Some((60.0, 40.0))),
-            (9.0, 0.9, 6e-5, Some((2.0, 300.0))),
-            (160.0, 0.7, 3.06e-4, None),
-            (400.0, 0.8, 1e-6, Some((0.5, 900.0))),
-        ] {
+        // The maxima are taken over the undominated samples only: fewer than all of them.
+        assert!(d.extreme_samples() < n, "{}", d.extreme_samples());
+        let mut cases = Vec::new();
+        for ratio in [1.0, 3.0, 9.0, 30.0, 160.0, 400.0] {
+            for eta in [0.6, 0.9, 1.0] {
+                for j in [0.0, 1e-6, 6e-5, 3.06e-4, 5e-4] {
+                    for env in [
+                        None,
+                        Some((60.0, 40.0)),
+                        Some((2.0, 300.0)),
+                        Some((0.5, 900.0)),
+                    ] {
+                        cases.push((ratio, eta, j, env));
+                    }
+                }
+            }
+        }
+        for (ratio, eta, j, env) in cases {
             let (mut sw, mut s2, mut peak, mut speed, mut envelope) =
                 (0.0, 0.0, 0.0f64, 0.0f64, 0.0f64);
             for i in 0..n {

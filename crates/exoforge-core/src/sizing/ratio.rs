@@ -6,8 +6,9 @@
 //! RMS² = ⟨c²⟩/N² + 2J⟨c·q̈⟩ + J²N²⟨q̈²⟩, minimal at N* = (⟨c²⟩/⟨q̈²⟩)^¼ / √J — the
 //! inertia-matched ratio (with J = 0 the RMS falls with N and N* is the top of the range).
 
-use super::checks::{motor_checks, MotorDemand, MotorSpec, Settings, BLANK_CHECKS};
+use super::checks::{motor_checks, Check, CheckId, CheckSink, MotorDemand, MotorSpec, Settings};
 use serde::Serialize;
+use std::cmp::Ordering;
 
 /// Range and resolution of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -55,23 +56,36 @@ impl RatioStudy {
     }
 }
 
+/// Of the checks put into it, the rejecting one with the smallest margin (the first of equal
+/// ones; no margin counts as −∞).
+#[derive(Default)]
+struct WorstRejection(Option<(f64, CheckId)>);
+
+impl CheckSink for WorstRejection {
+    fn put(&mut self, c: Check) {
+        if c.rejects() {
+            let m = c.margin.unwrap_or(f64::NEG_INFINITY);
+            if self
+                .0
+                .is_none_or(|(w, _)| m.total_cmp(&w) == Ordering::Less)
+            {
+                self.0 = Some((m, c.id));
+            }
+        }
+    }
+}
+
+/// Every motor check at ratio `n`: all pass, the failing one with the smallest margin, the RMS
+/// motor torque.
 fn motor_pass(
     p: &MotorDemand,
     m: &MotorSpec,
     n: f64,
     s: &Settings,
 ) -> (bool, Option<&'static str>, f64) {
-    let mut checks = BLANK_CHECKS;
-    let (side, _) = motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut checks);
-    let failing = checks
-        .iter()
-        .filter(|c| c.id.is_motor() && c.rejects())
-        .min_by(|a, b| {
-            a.margin
-                .unwrap_or(f64::NEG_INFINITY)
-                .total_cmp(&b.margin.unwrap_or(f64::NEG_INFINITY))
-        })
-        .map(|c| c.name);
+    let mut worst = WorstRejection::default();
+    let (side, _) = motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut worst);
+    let failing = worst.0.map(|(_, id)| id.name());
     (failing.is_none(), failing, side.rms_torque_nm)
 }
 

@@ -1,8 +1,8 @@
 //! Every motor × gearbox combination of one joint, evaluated, counted and ranked.
 
 use super::checks::{
-    combination_mass_kg, combination_price, evaluate_with, CheckId, Evaluation, GearboxSpec,
-    MotorDemand, MotorSpec, Settings, CHECK_COUNT,
+    combination_mass_kg, combination_price, gear_verdict, summarise_with, CheckId, GearboxSpec,
+    MotorDemand, MotorSpec, Settings, Summary, Verdict, CHECK_COUNT,
 };
 use super::profile::{JointProfile, Requirements};
 use rayon::prelude::*;
@@ -41,22 +41,16 @@ pub struct Candidate {
 }
 
 impl Candidate {
-    fn of(motor: usize, gearbox: Option<usize>, e: &Evaluation) -> Self {
-        let mut mask = 0u32;
-        for (k, c) in e.checks.iter().enumerate() {
-            if c.rejects() {
-                mask |= 1 << k;
-            }
-        }
+    fn of(motor: usize, gearbox: Option<usize>, e: &Summary) -> Self {
         Candidate {
             motor,
             gearbox,
             ratio: e.ratio,
-            passed: mask == 0,
+            passed: e.verdict.rejected_by == 0,
             mass_kg: e.mass_kg,
             price: e.price,
-            min_margin: e.min_margin(),
-            rejected_by: mask,
+            min_margin: e.verdict.min_margin,
+            rejected_by: e.verdict.rejected_by,
             rms_motor_torque_nm: e.rms_motor_torque_nm,
         }
     }
@@ -123,6 +117,40 @@ fn compare(a: &Candidate, b: &Candidate, by: RankBy) -> Ordering {
     .then((a.motor, a.gearbox).cmp(&(b.motor, b.gearbox)))
 }
 
+/// One joint's demand prepared for evaluating many candidates: the motor demand once, and each
+/// gearbox's own checks once ([`gear_verdict`]), not once per motor × gearbox.
+struct PreparedJoint<'a> {
+    demand: MotorDemand,
+    gear: Vec<Verdict>,
+    gearboxes: &'a [GearboxSpec],
+    settings: &'a Settings,
+}
+
+impl<'a> PreparedJoint<'a> {
+    fn new(
+        p: &JointProfile,
+        req: &Requirements,
+        gearboxes: &'a [GearboxSpec],
+        settings: &'a Settings,
+    ) -> Self {
+        PreparedJoint {
+            demand: MotorDemand::of(p),
+            gear: gearboxes
+                .iter()
+                .map(|g| gear_verdict(req, g, settings))
+                .collect(),
+            gearboxes,
+            settings,
+        }
+    }
+
+    /// Motor `i` (`m`) through gearbox `k` (or alone), summarised.
+    fn candidate(&self, i: usize, m: &MotorSpec, k: Option<usize>) -> Candidate {
+        let g = k.map(|k| (&self.gearboxes[k], self.gear[k]));
+        Candidate::of(i, k, &summarise_with(&self.demand, m, g, self.settings))
+    }
+}
+
 /// Evaluates every combination: each motor that needs a gearbox with every gearbox, each motor
 /// with an integrated gear alone.
 pub fn select_joint(
@@ -133,22 +161,15 @@ pub fn select_joint(
     rank_by: RankBy,
 ) -> JointSelection {
     let req = p.requirements();
-    let demand = MotorDemand::of(p);
+    let prepared = PreparedJoint::new(p, &req, gearboxes, s);
     // Motors in parallel (on all cores), candidates in catalog order.
     let candidates: Vec<Candidate> = motors
         .par_iter()
         .enumerate()
         .flat_map_iter(|(i, m)| {
-            let with: Vec<Option<usize>> = if m.needs_gearbox {
-                (0..gearboxes.len()).map(Some).collect()
-            } else {
-                vec![None]
-            };
-            let (req, demand) = (&req, &demand);
-            with.into_iter().map(move |k| {
-                let e = evaluate_with(demand, req, m, k.map(|k| &gearboxes[k]), s);
-                Candidate::of(i, k, &e)
-            })
+            let count = if m.needs_gearbox { gearboxes.len() } else { 1 };
+            let prepared = &prepared;
+            (0..count).map(move |k| prepared.candidate(i, m, m.needs_gearbox.then_some(k)))
         })
         .collect();
     let mut rejected_counts = [0usize; CHECK_COUNT];
@@ -236,7 +257,7 @@ impl SearchOrder {
                 .copied();
         }
         let req = p.requirements();
-        let demand = MotorDemand::of(p);
+        let prepared = PreparedJoint::new(p, &req, gearboxes, s);
         let mut best: Option<(Candidate, (f64, f64))> = None;
         for &(k, i, g) in &self.order {
             if let Some((_, bk)) = best {
@@ -244,8 +265,7 @@ impl SearchOrder {
                     break;
                 }
             }
-            let e = evaluate_with(&demand, &req, &motors[i], g.map(|g| &gearboxes[g]), s);
-            let c = Candidate::of(i, g, &e);
+            let c = prepared.candidate(i, &motors[i], g);
             if c.passed
                 && best
                     .as_ref()

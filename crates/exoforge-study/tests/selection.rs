@@ -1,0 +1,73 @@
+//! The selection's summarised candidates (motor checks per combination, each gearbox's own checks
+//! once per joint) equal the full evaluation of every combination, check by check: on the
+//! bundled catalog at every joint of the default design, both demands (without actuators and
+//! with the design on the model).
+
+use exoforge_catalog::DataPolicy;
+use exoforge_io::design_toml::DesignFile;
+use exoforge_study::catalog::CatalogChoice;
+use exoforge_study::core::sizing::{evaluate, select_joint, MotorDemand, RankBy};
+use exoforge_study::design::design_from_file;
+
+#[test]
+fn every_summarised_candidate_equals_its_full_evaluation() {
+    let cfg = DesignFile::default();
+    let d = design_from_file(
+        &cfg,
+        None,
+        CatalogChoice::Bundled,
+        DataPolicy::DEFAULT,
+        None,
+        None,
+        &|_, _, _| {},
+    )
+    .unwrap();
+    let (motors, gearboxes) = (&d.parts.motor_specs, &d.parts.gearbox_specs);
+    let mut compared = 0;
+    let (mut passed, mut rejected) = (0, 0);
+    for profiles in [&d.without_actuators, &d.with_design] {
+        for p in profiles {
+            let sel = select_joint(p, motors, gearboxes, &d.settings, RankBy::Mass);
+            let extreme = MotorDemand::of(p).extreme_samples();
+            eprintln!("{}: maxima over {extreme} of {} samples", p.joint, p.len());
+            assert!(extreme < p.len());
+            let req = p.requirements();
+            for c in &sel.candidates {
+                let e = evaluate(
+                    p,
+                    &req,
+                    &motors[c.motor],
+                    c.gearbox.map(|k| &gearboxes[k]),
+                    &d.settings,
+                );
+                let mask = e
+                    .checks
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, x)| x.rejects())
+                    .fold(0u32, |m, (k, _)| m | 1 << k);
+                let what = format!("{} {:?}", p.joint, (c.motor, c.gearbox));
+                assert_eq!(c.rejected_by, mask, "{what}");
+                assert_eq!(c.passed, e.passed(), "{what}");
+                assert_eq!(c.min_margin.to_bits(), e.min_margin().to_bits(), "{what}");
+                assert_eq!(c.mass_kg, e.mass_kg, "{what}");
+                assert_eq!(c.price, e.price, "{what}");
+                assert_eq!(c.ratio, e.ratio, "{what}");
+                assert_eq!(
+                    c.rms_motor_torque_nm.to_bits(),
+                    e.rms_motor_torque_nm.to_bits(),
+                    "{what}"
+                );
+                compared += 1;
+                if c.passed {
+                    passed += 1;
+                } else {
+                    rejected += 1;
+                }
+            }
+        }
+    }
+    // Three joints × two demands × every combination; both outcomes occur.
+    assert!(compared >= 6 * 7000, "{compared}");
+    assert!(passed > 0 && rejected > passed, "{passed} / {rejected}");
+}
