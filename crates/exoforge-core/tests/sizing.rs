@@ -317,7 +317,6 @@ fn ratio_band_and_inertia_matched_optimum_by_hand() {
     let (a, b) = st.band.unwrap();
     close(a, 81.129_663_859_33, 1e-6);
     close(b, 108.476_798_574_16, 1e-6);
-    assert!(st.contiguous);
     assert_eq!(st.limiting_below, Some("motor-rms-torque"));
     assert_eq!(st.limiting_above, Some("torque-speed-envelope"));
     // N* = (⟨c²⟩/⟨q̈²⟩)^¼/√J with ⟨c²⟩ = (12.5² + 25² + 8²)/4, ⟨q̈²⟩ = 2500: 170.51 — outside

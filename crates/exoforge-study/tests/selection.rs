@@ -6,7 +6,7 @@
 use exoforge_catalog::DataPolicy;
 use exoforge_io::design_toml::DesignFile;
 use exoforge_study::catalog::CatalogChoice;
-use exoforge_study::core::sizing::{evaluate, select_joint, MotorDemand, RankBy};
+use exoforge_study::core::sizing::{evaluate, select_joint, GearboxSpec, MotorDemand, RankBy};
 use exoforge_study::design::design_from_file;
 
 #[test]
@@ -70,4 +70,69 @@ fn every_summarised_candidate_equals_its_full_evaluation() {
     // Three joints × two demands × every combination; both outcomes occur.
     assert!(compared >= 6 * 7000, "{compared}");
     assert!(passed > 0 && rejected > passed, "{passed} / {rejected}");
+}
+
+/// Every ratio inside each motor's band (through an ideal gear of the default efficiency, as the
+/// study assumes) passes every motor check, and just outside an edge inside the range one fails:
+/// the band is one interval, as the ratio study's end-to-end scan takes it to be.
+#[test]
+fn every_ratio_inside_a_band_passes_and_just_outside_fails() {
+    let cfg = DesignFile::default();
+    let d = design_from_file(
+        &cfg,
+        None,
+        CatalogChoice::Bundled,
+        DataPolicy::DEFAULT,
+        None,
+        None,
+        &|_, _, _| {},
+    )
+    .unwrap();
+    let o = &d.options.ratio_study;
+    let motor_checks_pass =
+        |p: &exoforge_study::core::sizing::JointProfile, key: &str, ratio: f64| {
+            let m = d.parts.motor_specs.iter().find(|m| m.key == key).unwrap();
+            let ideal = GearboxSpec {
+                key: "ideal".into(),
+                ratio,
+                efficiency: Some(d.settings.default_gear_efficiency),
+                ..Default::default()
+            };
+            let e = evaluate(p, &p.requirements(), m, Some(&ideal), &d.settings);
+            !e.checks.iter().any(|c| c.id.is_motor() && c.rejects())
+        };
+    let (mut bands, mut edges) = (0, 0);
+    for (p, studies) in d.with_design.iter().zip(&d.ratio_studies) {
+        for st in studies {
+            let Some((a, b)) = st.band else { continue };
+            bands += 1;
+            for k in 0..=24 {
+                let r = a * (b / a).powf(k as f64 / 24.0);
+                assert!(
+                    motor_checks_pass(p, &st.motor, r),
+                    "{} {} at {r}",
+                    p.joint,
+                    st.motor
+                );
+            }
+            for (edge, outside, inside_range) in [
+                (a, a * (1.0 - 1e-6), a > o.min_ratio * (1.0 + 1e-9)),
+                (b, b * (1.0 + 1e-6), b < o.max_ratio * (1.0 - 1e-9)),
+            ] {
+                if inside_range {
+                    edges += 1;
+                    assert!(
+                        !motor_checks_pass(p, &st.motor, outside),
+                        "{} {}: passes just outside the edge {edge}",
+                        p.joint,
+                        st.motor
+                    );
+                }
+            }
+        }
+    }
+    assert!(
+        bands >= 10 && edges >= bands,
+        "{bands} bands, {edges} edges"
+    );
 }

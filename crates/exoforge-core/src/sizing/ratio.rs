@@ -33,10 +33,9 @@ impl Default for RatioStudyOptions {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RatioStudy {
     pub motor: String,
-    /// Lowest and highest ratio passing every motor check (`None`: none in the range).
+    /// Lowest and highest ratio passing every motor check (`None`: none in the range); every
+    /// ratio between them passes (each check passes on an interval of N).
     pub band: Option<(f64, f64)>,
-    /// Every ratio between the band's ends passes (on the grid).
-    pub contiguous: bool,
     /// The ratio minimising the RMS motor torque, within the range.
     pub optimum_ratio: f64,
     pub optimum_rms_torque_nm: f64,
@@ -104,15 +103,20 @@ pub fn ratio_study(
     let grid: Vec<f64> = (0..points)
         .map(|k| lo * (hi / lo).powf(k as f64 / (points - 1) as f64))
         .collect();
-    let results: Vec<(bool, Option<&'static str>)> = grid
-        .iter()
-        .map(|&n| {
-            let (ok, why, _) = motor_pass(p, motor, n, s);
-            (ok, why)
-        })
-        .collect();
-    let first = results.iter().position(|r| r.0);
-    let last = results.iter().rposition(|r| r.0);
+    // The band is one interval: each motor check passes on an interval of N — its value is
+    // quasiconvex in N (the mean square α/N² + βN² + γ, the peak and the envelope maxima of
+    // |α/N + βN|, the speeds N·max|q̇| and the hold torque τ_h/(Nη) monotone, the winding
+    // temperatures increasing in the RMS and hold currents) — and so is their intersection. So
+    // the grid is scanned from each end to the first passing point; the points between pass.
+    let pass_at = |k: usize| motor_pass(p, motor, grid[k], s);
+    let mut below = None;
+    let first = (0..points).find(|&k| {
+        let (ok, why, _) = pass_at(k);
+        if !ok {
+            below = why;
+        }
+        ok
+    });
     // Bisection in log N between neighbouring grid points: 26 halvings leave
     // ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
     let refine = |mut good: f64, mut bad: f64| {
@@ -126,8 +130,19 @@ pub fn ratio_study(
         }
         good
     };
-    let (band, contiguous, below, above) = match (first, last) {
-        (Some(i), Some(j)) => {
+    let (band, below, above) = match first {
+        Some(i) => {
+            let mut above = None;
+            let j = (i..points)
+                .rev()
+                .find(|&k| {
+                    let (ok, why, _) = pass_at(k);
+                    if !ok {
+                        above = why;
+                    }
+                    ok
+                })
+                .unwrap_or(i);
             let a = if i > 0 {
                 refine(grid[i], grid[i - 1])
             } else {
@@ -138,18 +153,10 @@ pub fn ratio_study(
             } else {
                 grid[j]
             };
-            (
-                Some((a, b)),
-                results[i..=j].iter().all(|r| r.0),
-                if i > 0 { results[i - 1].1 } else { None },
-                if j + 1 < points {
-                    results[j + 1].1
-                } else {
-                    None
-                },
-            )
+            (Some((a, b)), if i > 0 { below } else { None }, above)
         }
-        _ => (None, false, results[points - 1].1, None),
+        // No band: the check failing at the top of the range.
+        None => (None, below, None),
     };
     // Closed-form optimum of the RMS motor torque.
     let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
@@ -164,7 +171,6 @@ pub fn ratio_study(
     RatioStudy {
         motor: motor.key.clone(),
         band,
-        contiguous,
         optimum_ratio: optimum,
         optimum_rms_torque_nm: rms,
         optimum_passes: ok,

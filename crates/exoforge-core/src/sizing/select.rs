@@ -162,14 +162,26 @@ pub fn select_joint(
 ) -> JointSelection {
     let req = p.requirements();
     let prepared = PreparedJoint::new(p, &req, gearboxes, s);
-    // Motors in parallel (on all cores), candidates in catalog order.
-    let candidates: Vec<Candidate> = motors
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(i, m)| {
-            let count = if m.needs_gearbox { gearboxes.len() } else { 1 };
-            let prepared = &prepared;
-            (0..count).map(move |k| prepared.candidate(i, m, m.needs_gearbox.then_some(k)))
+    // Candidates in catalog order, evaluated in parallel (on all cores) straight into their
+    // place: combination `c` is motor i's (c − offsets[i])-th.
+    let count = |m: &MotorSpec| if m.needs_gearbox { gearboxes.len() } else { 1 };
+    let offsets: Vec<usize> = motors
+        .iter()
+        .scan(0, |next, m| {
+            let first = *next;
+            *next += count(m);
+            Some(first)
+        })
+        .collect();
+    let total = motors
+        .last()
+        .map_or(0, |m| offsets[motors.len() - 1] + count(m));
+    let candidates: Vec<Candidate> = (0..total)
+        .into_par_iter()
+        .map(|c| {
+            let i = offsets.partition_point(|&o| o <= c) - 1;
+            let m = &motors[i];
+            prepared.candidate(i, m, m.needs_gearbox.then_some(c - offsets[i]))
         })
         .collect();
     let mut rejected_counts = [0usize; CHECK_COUNT];
@@ -230,11 +242,9 @@ impl SearchOrder {
                     order.push((key(m, None), i, None));
                 }
             }
-            order.sort_by(|a, b| {
-                a.0 .0
-                    .total_cmp(&b.0 .0)
-                    .then(a.0 .1.total_cmp(&b.0 .1))
-                    .then((a.1, a.2).cmp(&(b.1, b.2)))
+            // Distinct keys (the indices end them): the unstable sort is deterministic.
+            order.sort_unstable_by_key(|&((a, b), i, k)| {
+                (total_order(a), total_order(b), i, k.map_or(0, |k| k + 1))
             });
         }
         SearchOrder { rank_by, order }
@@ -278,6 +288,13 @@ impl SearchOrder {
     }
 }
 
+/// An integer ordered as [`f64::total_cmp`] orders `x` (its bits, the negatives' magnitude
+/// bits flipped): sorting by it is sorting by `total_cmp`, with cheaper comparisons.
+fn total_order(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
 /// `a` is at least as good as `b` in mass, price (unknown = worst) and margin, and better in one.
 fn dominates(a: &Candidate, b: &Candidate) -> bool {
     let inf = f64::INFINITY;
@@ -299,4 +316,41 @@ pub fn pareto_front(candidates: &[Candidate], among: &[usize]) -> Vec<usize> {
                 .any(|&j| j != i && dominates(&candidates[j], &candidates[i]))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::total_order;
+
+    /// The integer key orders every pair of values as `f64::total_cmp` does, signed zeros,
+    /// infinities, subnormals and NaNs included.
+    #[test]
+    fn total_order_key_equals_total_cmp() {
+        let values = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -2.5,
+            -f64::MIN_POSITIVE / 4.0,
+            -0.0,
+            0.0,
+            f64::MIN_POSITIVE / 4.0,
+            1e-300,
+            1.0,
+            1.0 + f64::EPSILON,
+            3.06e-4,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for a in values {
+            for b in values {
+                assert_eq!(
+                    total_order(a).cmp(&total_order(b)),
+                    a.total_cmp(&b),
+                    "{a} vs {b}"
+                );
+            }
+        }
+    }
 }

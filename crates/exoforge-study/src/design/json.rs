@@ -123,7 +123,6 @@ pub fn metadata(d: &DesignRun) -> Map<String, Value> {
                 "ratio_study": d.ratio_studies[k].iter().map(|st| json!({
                     "motor": st.motor,
                     "band": st.band.map(|(a, b)| json!([a, b])),
-                    "contiguous": st.contiguous,
                     "optimum_ratio": st.optimum_ratio,
                     "optimum_rms_torque_Nm": st.optimum_rms_torque_nm,
                     "optimum_passes": st.optimum_passes,
