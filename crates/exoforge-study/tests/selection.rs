@@ -6,7 +6,9 @@
 use exoforge_catalog::DataPolicy;
 use exoforge_io::design_toml::DesignFile;
 use exoforge_study::catalog::CatalogChoice;
-use exoforge_study::core::sizing::{evaluate, select_joint, GearboxSpec, MotorDemand, RankBy};
+use exoforge_study::core::sizing::{
+    evaluate, select_joint, GearboxSpec, MotorDemand, RankBy, SearchOrder,
+};
 use exoforge_study::design::design_from_file;
 
 #[test]
@@ -28,6 +30,17 @@ fn every_summarised_candidate_equals_its_full_evaluation() {
     for profiles in [&d.without_actuators, &d.with_design] {
         for p in profiles {
             let sel = select_joint(p, motors, gearboxes, &d.settings, RankBy::Mass);
+            // The mass loop's pruned search finds the same best, by every ranking.
+            for by in [RankBy::Mass, RankBy::Price, RankBy::Margin] {
+                let order = SearchOrder::new(motors, gearboxes, &d.settings, by);
+                let full = select_joint(p, motors, gearboxes, &d.settings, by);
+                assert_eq!(
+                    order.best(p, motors, gearboxes, &d.settings),
+                    full.best().copied(),
+                    "{} {by:?}",
+                    p.joint
+                );
+            }
             let extreme = MotorDemand::of(p).extreme_samples();
             eprintln!("{}: maxima over {extreme} of {} samples", p.joint, p.len());
             assert!(extreme < p.len());

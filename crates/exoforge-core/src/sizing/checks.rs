@@ -695,6 +695,7 @@ impl MotorDemand {
     /// Motor-side figures at ratio `n`, efficiency `eta`, inertia `j_total` (rotor + gear input)
     /// and envelope intercepts `env` = (T_s, ω₀): τ_m = τ/(Nη) when driving, τη/N when
     /// back-driven, + J·N·q̈; ω_m = N·q̇.
+    #[cfg(test)]
     pub(crate) fn side(
         &self,
         n: f64,
@@ -702,12 +703,32 @@ impl MotorDemand {
         j_total: f64,
         env: Option<(f64, f64)>,
     ) -> MotorSide {
+        let mut side = self.side_without_maxima(n, eta, j_total);
+        (side.peak_torque_nm, side.envelope) = self.maxima(n, eta, j_total, env);
+        side
+    }
+
+    /// [`MotorDemand::side`] but for the two maxima (NaN): the figures from the sums alone.
+    fn side_without_maxima(&self, n: f64, eta: f64, j_total: f64) -> MotorSide {
         let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
         let [sw, s_dd, s_bb, s_aa, s_da, s_ba] = self.sums;
         let sum_t2 = d * d * s_dd
             + e * e * s_bb
             + inertial * inertial * s_aa
             + 2.0 * inertial * (d * s_da + e * s_ba);
+        MotorSide {
+            rms_torque_nm: (sum_t2.max(0.0) / sw).sqrt(),
+            peak_torque_nm: f64::NAN,
+            peak_speed_radps: n * self.max_speed_radps,
+            envelope: f64::NAN,
+            hold_torque_nm: self.hold_torque_nm.abs() / (n * eta),
+        }
+    }
+
+    /// (max |τ_m|, max |τ_m/T_s + ω_m/ω₀|) over the samples — the one pass over them; the
+    /// second NaN without an envelope.
+    fn maxima(&self, n: f64, eta: f64, j_total: f64, env: Option<(f64, f64)>) -> (f64, f64) {
+        let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
         // |τ_m/T_s + ω_m/ω₀| with ω_m = N q̇: b = N/ω₀.
         let (a, b) = env.map_or((0.0, 0.0), |(ts, w0)| (1.0 / ts, n / w0));
         // Independent maxima per lane (no loop-carried chain through one accumulator);
@@ -729,25 +750,41 @@ impl MotorDemand {
             }
         }
         let max4 = |v: [f64; LANES]| bigger(bigger(v[0], v[1]), bigger(v[2], v[3]));
-        MotorSide {
-            rms_torque_nm: (sum_t2.max(0.0) / sw).sqrt(),
-            peak_torque_nm: max4(peak),
-            peak_speed_radps: n * self.max_speed_radps,
-            envelope: if env.is_some() {
+        (
+            max4(peak),
+            if env.is_some() {
                 max4(envelope)
             } else {
                 f64::NAN
             },
-            hold_torque_nm: self.hold_torque_nm.abs() / (n * eta),
-        }
+        )
     }
 }
 
-/// Where checks go as they are made: every [`Check`] in full (an evaluation, a report), or only
-/// what a ranking needs of them (a [`Verdict`]). One set of rules feeds both; the verdict's
-/// instance never stores the text.
+/// Where checks go as they are made: every [`Check`] in full (an evaluation, a report), only
+/// what a ranking needs of them (a [`Verdict`]), or only whether one rejects ([`Rejected`]).
+/// One set of rules feeds them all; the lean ones never store the text.
 pub(crate) trait CheckSink {
     fn put(&mut self, c: Check);
+    /// Nothing still to come can change what this sink holds: the checks that need the pass
+    /// over the samples are then skipped.
+    fn settled(&self) -> bool {
+        false
+    }
+}
+
+/// Whether any check put into it rejects — settled by the first that does.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Rejected(pub bool);
+
+impl CheckSink for Rejected {
+    #[inline]
+    fn put(&mut self, c: Check) {
+        self.0 |= c.rejects();
+    }
+    fn settled(&self) -> bool {
+        self.0
+    }
 }
 
 impl CheckSink for [Check; CHECK_COUNT] {
@@ -764,9 +801,10 @@ impl CheckSink for Verdict {
     }
 }
 
-/// Every motor check ([`CheckId::is_motor`]), each put into `sink` once, at ratio `n`,
-/// efficiency `eta` and gearbox input inertia `j_gear`; returns the motor-side figures and the
-/// reflected inertia.
+/// Every motor check ([`CheckId::is_motor`]), each put into `sink` once (those from the sums
+/// first, then those needing the pass over the samples unless the sink is settled), at ratio
+/// `n`, efficiency `eta` and gearbox input inertia `j_gear`; returns the motor-side figures and
+/// the reflected inertia.
 pub(crate) fn motor_checks(
     p: &MotorDemand,
     m: &MotorSpec,
@@ -807,41 +845,12 @@ pub(crate) fn motor_checks(
         },
     });
     let env = envelope(m, s.supply_voltage_v);
-    let side = p.side(n, eta, j_total, env.map(|(t, w, _)| (t, w)));
+    let mut side = p.side_without_maxima(n, eta, j_total);
     sink.put(match m.continuous_torque_nm {
         Some(limit) => upper(MotorRmsTorque, side.rms_torque_nm, limit),
         None => missing(
             MotorRmsTorque,
             "nominal_torque_Nm or continuous_stall_torque_Nm",
-            true,
-        ),
-    });
-    let stall_limit = m.stall_torque_nm.map(|t| s.stall_torque_fraction * t);
-    sink.put(match (stall_limit, m.peak_torque_nm) {
-        (Some(a), Some(b)) => upper(MotorPeakTorque, side.peak_torque_nm, a.min(b)),
-        (Some(a), None) => upper(MotorPeakTorque, side.peak_torque_nm, a),
-        (None, Some(b)) => Check {
-            note: "no stall torque: against the rated peak torque",
-            ..upper(MotorPeakTorque, side.peak_torque_nm, b)
-        },
-        (None, None) => missing(MotorPeakTorque, "stall_torque_Nm or peak_torque_Nm", true),
-    });
-    sink.put(match m.torque_constant_nm_per_a {
-        Some(kt) => upper(
-            DriverCurrentLimit,
-            side.peak_torque_nm,
-            s.driver_current_limit_a * kt,
-        ),
-        None => missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false),
-    });
-    sink.put(match env {
-        Some((_, _, note)) => Check {
-            note,
-            ..upper(TorqueSpeedEnvelope, side.envelope, 1.0)
-        },
-        None => missing(
-            TorqueSpeedEnvelope,
-            "nominal_voltage_V with stall_torque_Nm (or peak_torque_Nm) and no_load_speed_radps, or torque_constant_Nm_per_A and terminal_resistance_ohm",
             true,
         ),
     });
@@ -882,6 +891,41 @@ pub(crate) fn motor_checks(
             sink.put(missing(WindingTemperature, thermal_fields, false));
             sink.put(missing(HoldWindingTemperature, thermal_fields, false));
         }
+    }
+    // The peak and the envelope need the pass over the samples: skipped when the sink is
+    // already settled (their figures are then NaN in the returned side).
+    if !sink.settled() {
+        (side.peak_torque_nm, side.envelope) =
+            p.maxima(n, eta, j_total, env.map(|(t, w, _)| (t, w)));
+        let stall_limit = m.stall_torque_nm.map(|t| s.stall_torque_fraction * t);
+        sink.put(match (stall_limit, m.peak_torque_nm) {
+            (Some(a), Some(b)) => upper(MotorPeakTorque, side.peak_torque_nm, a.min(b)),
+            (Some(a), None) => upper(MotorPeakTorque, side.peak_torque_nm, a),
+            (None, Some(b)) => Check {
+                note: "no stall torque: against the rated peak torque",
+                ..upper(MotorPeakTorque, side.peak_torque_nm, b)
+            },
+            (None, None) => missing(MotorPeakTorque, "stall_torque_Nm or peak_torque_Nm", true),
+        });
+        sink.put(match m.torque_constant_nm_per_a {
+            Some(kt) => upper(
+                DriverCurrentLimit,
+                side.peak_torque_nm,
+                s.driver_current_limit_a * kt,
+            ),
+            None => missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false),
+        });
+        sink.put(match env {
+            Some((_, _, note)) => Check {
+                note,
+                ..upper(TorqueSpeedEnvelope, side.envelope, 1.0)
+            },
+            None => missing(
+                TorqueSpeedEnvelope,
+                "nominal_voltage_V with stall_torque_Nm (or peak_torque_Nm) and no_load_speed_radps, or torque_constant_Nm_per_A and terminal_resistance_ohm",
+                true,
+            ),
+        });
     }
     (side, reflected)
 }
@@ -1050,6 +1094,24 @@ pub(crate) fn summarise_with(
         rms_motor_torque_nm: side.rms_torque_nm,
         verdict,
     }
+}
+
+/// [`summarise_with`]'s pass or fail alone: the same rules, stopped at the first rejection
+/// (the gearbox's, the mass, the checks from the sums) before the pass over the samples.
+pub(crate) fn passes_with(
+    p: &MotorDemand,
+    motor: &MotorSpec,
+    gearbox: Option<(&GearboxSpec, Verdict)>,
+    s: &Settings,
+) -> bool {
+    let g = gearbox.map(|(g, _)| g);
+    let mut rejected = Rejected(gearbox.is_some_and(|(_, v)| v.rejected_by != 0));
+    rejected.put(mass_check(combination_mass_kg(motor, g, s)));
+    if !rejected.settled() {
+        let (n, eta, _, j_gear) = drivetrain(g, s);
+        motor_checks(p, motor, n, eta, j_gear, s, &mut rejected);
+    }
+    !rejected.0
 }
 
 /// Mass of a motor with its gearbox (or alone) and the housing (kg); `None` if a part's is unknown.

@@ -6,7 +6,9 @@
 //! RMS² = ⟨c²⟩/N² + 2J⟨c·q̈⟩ + J²N²⟨q̈²⟩, minimal at N* = (⟨c²⟩/⟨q̈²⟩)^¼ / √J — the
 //! inertia-matched ratio (with J = 0 the RMS falls with N and N* is the top of the range).
 
-use super::checks::{motor_checks, Check, CheckId, CheckSink, MotorDemand, MotorSpec, Settings};
+use super::checks::{
+    motor_checks, Check, CheckId, CheckSink, MotorDemand, MotorSpec, Rejected, Settings,
+};
 use serde::Serialize;
 use std::cmp::Ordering;
 
@@ -55,8 +57,8 @@ impl RatioStudy {
     }
 }
 
-/// Of the checks put into it, the rejecting one with the smallest margin (the first of equal
-/// ones; no margin counts as −∞).
+/// Of the checks put into it, the rejecting one with the smallest margin (of equal ones the
+/// first in [`CheckId::ALL`] order; no margin counts as −∞).
 #[derive(Default)]
 struct WorstRejection(Option<(f64, CheckId)>);
 
@@ -88,6 +90,13 @@ fn motor_pass(
     (failing.is_none(), failing, side.rms_torque_nm)
 }
 
+/// Every motor check at ratio `n` passes (stopped at the first rejection).
+fn motor_passes(p: &MotorDemand, m: &MotorSpec, n: f64, s: &Settings) -> bool {
+    let mut rejected = Rejected::default();
+    motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut rejected);
+    !rejected.0
+}
+
 /// The ratio study of `motor` against the demand `p` ([`MotorDemand::of`] the joint's profile).
 pub fn ratio_study(
     p: &MotorDemand,
@@ -108,21 +117,15 @@ pub fn ratio_study(
     // |α/N + βN|, the speeds N·max|q̇| and the hold torque τ_h/(Nη) monotone, the winding
     // temperatures increasing in the RMS and hold currents) — and so is their intersection. So
     // the grid is scanned from each end to the first passing point; the points between pass.
-    let pass_at = |k: usize| motor_pass(p, motor, grid[k], s);
-    let mut below = None;
-    let first = (0..points).find(|&k| {
-        let (ok, why, _) = pass_at(k);
-        if !ok {
-            below = why;
-        }
-        ok
-    });
+    let passes_at = |k: usize| motor_passes(p, motor, grid[k], s);
+    let failing_at = |k: usize| motor_pass(p, motor, grid[k], s).1;
+    let first = (0..points).find(|&k| passes_at(k));
     // Bisection in log N between neighbouring grid points: 26 halvings leave
     // ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
     let refine = |mut good: f64, mut bad: f64| {
         for _ in 0..26 {
             let mid = (good * bad).sqrt();
-            if motor_pass(p, motor, mid, s).0 {
+            if motor_passes(p, motor, mid, s) {
                 good = mid;
             } else {
                 bad = mid;
@@ -132,31 +135,21 @@ pub fn ratio_study(
     };
     let (band, below, above) = match first {
         Some(i) => {
-            let mut above = None;
-            let j = (i..points)
-                .rev()
-                .find(|&k| {
-                    let (ok, why, _) = pass_at(k);
-                    if !ok {
-                        above = why;
-                    }
-                    ok
-                })
-                .unwrap_or(i);
-            let a = if i > 0 {
-                refine(grid[i], grid[i - 1])
+            let j = (i..points).rev().find(|&k| passes_at(k)).unwrap_or(i);
+            let (a, below) = if i > 0 {
+                (refine(grid[i], grid[i - 1]), failing_at(i - 1))
             } else {
-                grid[i]
+                (grid[i], None)
             };
-            let b = if j + 1 < points {
-                refine(grid[j], grid[j + 1])
+            let (b, above) = if j + 1 < points {
+                (refine(grid[j], grid[j + 1]), failing_at(j + 1))
             } else {
-                grid[j]
+                (grid[j], None)
             };
-            (Some((a, b)), if i > 0 { below } else { None }, above)
+            (Some((a, b)), below, above)
         }
         // No band: the check failing at the top of the range.
-        None => (None, below, None),
+        None => (None, failing_at(points - 1), None),
     };
     // Closed-form optimum of the RMS motor torque.
     let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);

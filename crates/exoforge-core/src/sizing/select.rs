@@ -1,8 +1,8 @@
 //! Every motor × gearbox combination of one joint, evaluated, counted and ranked.
 
 use super::checks::{
-    combination_mass_kg, combination_price, gear_verdict, summarise_with, CheckId, GearboxSpec,
-    MotorDemand, MotorSpec, Settings, Summary, Verdict, CHECK_COUNT,
+    combination_mass_kg, combination_price, gear_verdict, passes_with, summarise_with, CheckId,
+    GearboxSpec, MotorDemand, MotorSpec, Settings, Summary, Verdict, CHECK_COUNT,
 };
 use super::profile::{JointProfile, Requirements};
 use rayon::prelude::*;
@@ -144,6 +144,12 @@ impl<'a> PreparedJoint<'a> {
         }
     }
 
+    /// Motor `m` through gearbox `k` (or alone) passes every check.
+    fn passes(&self, m: &MotorSpec, k: Option<usize>) -> bool {
+        let g = k.map(|k| (&self.gearboxes[k], self.gear[k]));
+        passes_with(&self.demand, m, g, self.settings)
+    }
+
     /// Motor `i` (`m`) through gearbox `k` (or alone), summarised.
     fn candidate(&self, i: usize, m: &MotorSpec, k: Option<usize>) -> Candidate {
         let g = k.map(|k| (&self.gearboxes[k], self.gear[k]));
@@ -274,6 +280,10 @@ impl SearchOrder {
                 if k.0 > bk.0 || (k.0 == bk.0 && k.1 > bk.1) {
                     break;
                 }
+            }
+            // Only a passing combination can be the best: the others are told apart cheaply.
+            if !prepared.passes(&motors[i], g) {
+                continue;
             }
             let c = prepared.candidate(i, &motors[i], g);
             if c.passed
