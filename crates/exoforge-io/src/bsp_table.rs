@@ -59,71 +59,114 @@ const SEGMENT_ALLOWED: &str = "a segment name (head, trunk, upper_trunk, middle_
 /// Error reading a BSP table.
 #[derive(Debug, Error)]
 pub enum BspTableError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The `csv` crate could not read a record (e.g. a row of the wrong length).
     #[error("{file}: line {line}: {message}")]
     Csv {
+        /// The file's name.
         file: String,
+        /// Line (1-based) of the record.
         line: u64,
+        /// What is wrong.
         message: String,
     },
+    /// A column of [`REQUIRED_COLUMNS`] is absent from the header.
     #[error(
         "{file}: line {line}: missing column '{column}' (the header has: {found}); required \
          columns: {}", REQUIRED_COLUMNS.join(", ")
     )]
     MissingColumn {
+        /// The file's name.
         file: String,
+        /// The header's line (1-based).
         line: u64,
+        /// The absent column.
         column: &'static str,
+        /// The header's columns, comma-separated.
         found: String,
     },
+    /// A header name that is neither required nor [`LENGTH_COLUMN`].
     #[error(
         "{file}: line {line}, column {column_index}: unknown column '{column}': allowed columns \
          are {}, and optionally {LENGTH_COLUMN}", REQUIRED_COLUMNS.join(", ")
     )]
     UnknownColumn {
+        /// The file's name.
         file: String,
+        /// The header's line (1-based).
         line: u64,
+        /// Column number (1-based).
         column_index: usize,
+        /// The unknown name.
         column: String,
     },
+    /// A header name given twice.
     #[error("{file}: line {line}: column '{column}' appears twice (columns {first} and {second})")]
     DuplicateColumn {
+        /// The file's name.
         file: String,
+        /// The header's line (1-based).
         line: u64,
+        /// The repeated name.
         column: String,
+        /// Column number (1-based) of its first occurrence.
         first: usize,
+        /// Column number (1-based) of the repeat.
         second: usize,
     },
+    /// A cell outside its column's allowed values or range.
     #[error(
         "{file}: line {line}, column {column_index} ({column}): value '{value}' is invalid: \
          allowed {allowed}"
     )]
     InvalidValue {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// Column number (1-based).
         column_index: usize,
+        /// The column's name.
         column: &'static str,
+        /// The cell's text.
         value: String,
+        /// The allowed values or range.
         allowed: String,
     },
+    /// A second row for the same segment, variant and overlapping sex.
     #[error(
         "{file}: line {line}: row '{label}' (sex {sex}) duplicates the row on line {first_line} \
          (at most one row per segment, variant and sex; 'any' overlaps M and F)"
     )]
     DuplicateRow {
+        /// The file's name.
         file: String,
+        /// The duplicate row's line (1-based).
         line: u64,
+        /// Line of the row it duplicates.
         first_line: u64,
+        /// The duplicate row's segment label as written.
         label: String,
+        /// The duplicate row's sex.
         sex: RowSex,
     },
+    /// The file has no header line (empty or only comments).
     #[error("{file}: no header line")]
-    NoHeader { file: String },
+    NoHeader {
+        /// The file's name.
+        file: String,
+    },
+    /// An unterminated quoted field ([`crate::csv_table::check_quotes`]).
     #[error(transparent)]
     Table(#[from] crate::csv_table::TableError),
+    /// A header but no data rows.
     #[error("{file}: no data rows after the header")]
-    NoRows { file: String },
+    NoRows {
+        /// The file's name.
+        file: String,
+    },
 }
 
 /// Read a BSP table from a CSV file. The table's name is the file stem, its source the path.

@@ -58,8 +58,9 @@ pub const EXAMPLE_WALKING: BundledCsv = BundledCsv {
     path: "data/examples/winter_walking_angles.csv",
     text: include_str!("../../../data/examples/winter_walking_angles.csv"),
 };
-/// Stride duration of [`EXAMPLE_WALKING`] (s) and its toe off (% of the cycle).
+/// Stride duration of [`EXAMPLE_WALKING`] (s): heel contact frame 28 → 97.
 pub const EXAMPLE_WALKING_STRIDE_S: f64 = 0.987;
+/// Toe off of [`EXAMPLE_WALKING`] (% of the cycle from heel contact).
 pub const EXAMPLE_WALKING_TOE_OFF_PCT: f64 = 60.89;
 
 /// Body mass of Winter's subject (kg). One caption says 55.7 kg; the segment forces of Table A.5
@@ -69,17 +70,26 @@ pub const WINTER_BODY_MASS_KG: f64 = 56.7;
 /// Markers of Winter's trial (Table A.1; A.2 holds the first six).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum WinterMarker {
+    /// Rib cage (columns `rib_…`).
     Rib,
+    /// Greater trochanter, the hip marker (`hip_…`).
     GreaterTrochanter,
+    /// Knee (`knee_…`).
     Knee,
+    /// Head of the fibula (`fibula_…`).
     FibulaHead,
+    /// Lateral malleolus, the ankle marker (`ankle_…`).
     LateralMalleolus,
+    /// Heel (`heel_…`).
     Heel,
+    /// Fifth metatarsal (`mt5_…`; raw coordinates only).
     FifthMetatarsal,
+    /// Toe (`toe_…`; raw coordinates only).
     Toe,
 }
 
 impl WinterMarker {
+    /// Every marker, in the column order of Table A.1.
     pub const ALL: [Self; 8] = [
         Self::Rib,
         Self::GreaterTrochanter,
@@ -114,8 +124,11 @@ impl WinterMarker {
 /// Segments of Table A.3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum WinterSegment {
+    /// Lateral malleolus → 5th metatarsal.
     Foot,
+    /// Shank: knee → lateral malleolus.
     Leg,
+    /// Greater trochanter → knee.
     Thigh,
     /// Half of head, arms and trunk.
     HalfHat,
@@ -124,7 +137,9 @@ pub enum WinterSegment {
 /// Segment definition and parameters that reproduce Table A.5.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WinterSegmentParameters {
+    /// Marker at the segment's proximal end (the CoM is measured from it).
     pub proximal: WinterMarker,
+    /// Marker at the segment's distal end.
     pub distal: WinterMarker,
     /// Segment mass / body mass: 0.014 / 0.047 / 0.100 for foot / leg / thigh, as used in A.5
     /// (Table 4.1 of the book, after Dempster, prints 0.0145 / 0.0465 / 0.100).
@@ -136,8 +151,10 @@ pub struct WinterSegmentParameters {
 }
 
 impl WinterSegment {
+    /// Every segment, in Table A.3's order.
     pub const ALL: [Self; 4] = [Self::Foot, Self::Leg, Self::Thigh, Self::HalfHat];
 
+    /// Prefix of the segment's columns in Table A.3 (`foot_theta_deg`, `foot_com_x_m`, …).
     pub fn column_prefix(self) -> &'static str {
         match self {
             Self::Foot => "foot",
@@ -181,8 +198,10 @@ pub enum WinterJoint {
 }
 
 impl WinterJoint {
+    /// Every joint, in Table A.4's order.
     pub const ALL: [Self; 3] = [Self::Ankle, Self::Knee, Self::Hip];
 
+    /// Prefix of the joint's columns in Table A.4 (`knee_theta_deg`, …).
     pub fn column_prefix(self) -> &'static str {
         match self {
             Self::Ankle => "ankle",
@@ -202,6 +221,7 @@ pub enum GaitEventKind {
 }
 
 impl GaitEventKind {
+    /// The code in the tables' event column (`TOR`, `HCR`).
     pub fn code(self) -> &'static str {
         match self {
             Self::ToeOffRight => "TOR",
@@ -209,6 +229,7 @@ impl GaitEventKind {
         }
     }
 
+    /// The event of a table code; `None` for any other text (case-sensitive).
     pub fn from_code(code: &str) -> Option<Self> {
         match code {
             "TOR" => Some(Self::ToeOffRight),
@@ -218,57 +239,74 @@ impl GaitEventKind {
     }
 }
 
+/// One event of the trial (from the tables' event column).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GaitEvent {
+    /// Toe off or heel contact of the right foot.
     pub kind: GaitEventKind,
     /// Frame number as printed (1-based).
     pub frame: u32,
     /// Index into the per-frame vectors (0-based).
     pub index: usize,
+    /// Time of the frame (s).
     pub time_s: f64,
 }
 
 /// A planar point trajectory (m).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointTrack {
+    /// Horizontal coordinate per frame (m; forward positive).
     pub x_m: Vec<f64>,
+    /// Vertical coordinate per frame (m; up positive).
     pub y_m: Vec<f64>,
 }
 
 /// Position, velocity and acceleration along one axis (m, m/s, m/s²).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AxisKinematics {
+    /// Position per frame (m).
     pub position: Vec<f64>,
+    /// Velocity per frame (m/s).
     pub velocity: Vec<f64>,
+    /// Acceleration per frame (m/s²).
     pub acceleration: Vec<f64>,
 }
 
 /// A filtered marker (Table A.2) or a segment CoM (Table A.3).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanarKinematics {
+    /// Along the horizontal (forward) axis.
     pub x: AxisKinematics,
+    /// Along the vertical (up) axis.
     pub y: AxisKinematics,
 }
 
 /// Angle (deg), angular velocity (rad/s), angular acceleration (rad/s²).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AngularKinematics {
+    /// Angle per frame (deg).
     pub angle_deg: Vec<f64>,
+    /// Angular velocity per frame (rad/s).
     pub omega_radps: Vec<f64>,
+    /// Angular acceleration per frame (rad/s²).
     pub alpha_radps2: Vec<f64>,
 }
 
 /// One segment of Table A.3: absolute angle counter-clockwise from +x, and its CoM.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SegmentTrack {
+    /// The segment's absolute angle, counter-clockwise from +x.
     pub angle: AngularKinematics,
+    /// The segment's centre of mass.
     pub com: PlanarKinematics,
 }
 
 /// A planar force (N).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ForceTrack {
+    /// Horizontal component per frame (N; forward positive).
     pub x_n: Vec<f64>,
+    /// Vertical component per frame (N; up positive).
     pub y_n: Vec<f64>,
 }
 
@@ -281,15 +319,25 @@ pub struct WinterReactions {
     pub ground_force: ForceTrack,
     /// Centre of pressure x (m); it lies on the floor, y = 0. Zero in swing.
     pub cop_x_m: Vec<f64>,
+    /// Joint reaction force on the foot at the ankle (N).
     pub foot_ankle_force: ForceTrack,
+    /// Moment on the foot at the ankle (N·m, CCW +).
     pub foot_ankle_moment_nm: Vec<f64>,
+    /// Joint reaction force on the leg (shank) at the ankle (N).
     pub leg_ankle_force: ForceTrack,
+    /// Moment on the leg at the ankle (N·m, CCW +).
     pub leg_ankle_moment_nm: Vec<f64>,
+    /// Joint reaction force on the leg at the knee (N).
     pub leg_knee_force: ForceTrack,
+    /// Moment on the leg at the knee (N·m, CCW +).
     pub leg_knee_moment_nm: Vec<f64>,
+    /// Joint reaction force on the thigh at the knee (N).
     pub thigh_knee_force: ForceTrack,
+    /// Moment on the thigh at the knee (N·m, CCW +).
     pub thigh_knee_moment_nm: Vec<f64>,
+    /// Joint reaction force on the thigh at the hip (N).
     pub thigh_hip_force: ForceTrack,
+    /// Moment on the thigh at the hip (N·m, CCW +).
     pub thigh_hip_moment_nm: Vec<f64>,
 }
 
@@ -465,6 +513,7 @@ impl WinterAppendixA {
         self.frames.len()
     }
 
+    /// True when the trial has no frames (never for the bundled tables).
     pub fn is_empty(&self) -> bool {
         self.frames.is_empty()
     }
@@ -474,6 +523,7 @@ impl WinterAppendixA {
         &self.frames
     }
 
+    /// Time of every frame (s).
     pub fn time_s(&self) -> &[f64] {
         &self.time_s
     }

@@ -77,39 +77,84 @@ use std::sync::{Arc, Mutex, PoisonError};
 /// Errors while reading a C3D file or converting it to a [`Motion`].
 #[derive(Debug, thiserror::Error)]
 pub enum C3dError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The header or parameter section breaks the C3D format (key, blocks, processor, frames,
+    /// rate, bounds).
     #[error("{file}: not a valid C3D file: {message}")]
-    Format { file: String, message: String },
-    #[error("{file}: truncated: {what} needs {expected} bytes, the file has {found}")]
-    Truncated {
+    Format {
+        /// The file's name.
         file: String,
-        what: String,
-        expected: usize,
-        found: usize,
-    },
-    #[error("{file}: parameter {group}:{name}: {message}")]
-    Parameter {
-        file: String,
-        group: String,
-        name: String,
+        /// What is wrong and where (byte offset or header word).
         message: String,
     },
+    /// The file ends before all the data the header announces.
+    #[error("{file}: truncated: {what} needs {expected} bytes, the file has {found}")]
+    Truncated {
+        /// The file's name.
+        file: String,
+        /// The part that is cut, e.g. the frames the header announces.
+        what: String,
+        /// File length (bytes) needed to hold that part.
+        expected: usize,
+        /// Bytes the file has.
+        found: usize,
+    },
+    /// A parameter whose value is out of range or disagrees with the header.
+    #[error("{file}: parameter {group}:{name}: {message}")]
+    Parameter {
+        /// The file's name.
+        file: String,
+        /// The parameter's group, e.g. `POINT`.
+        group: String,
+        /// The parameter's name, e.g. `USED`.
+        name: String,
+        /// What is wrong with its value.
+        message: String,
+    },
+    /// `c3dio` returned an error.
     #[error("{file}: c3dio rejected the file: {message}")]
-    Parse { file: String, message: String },
+    Parse {
+        /// The file's name.
+        file: String,
+        /// `c3dio`'s error, debug-printed.
+        message: String,
+    },
+    /// `c3dio` panicked (caught); the file is probably corrupt.
     #[error("{file}: c3dio panicked while parsing the file (corrupt?): {message}")]
-    Panic { file: String, message: String },
+    Panic {
+        /// The file's name.
+        file: String,
+        /// The panic's message.
+        message: String,
+    },
+    /// What `c3dio` read or the trial's content cannot be used: counts that differ from the
+    /// header, non-finite or invalid samples, unsupported units, plates or channels.
     #[error("{file}: {message}")]
-    Content { file: String, message: String },
+    Content {
+        /// The file's name.
+        file: String,
+        /// What is wrong, naming the point, channel, plate or frame.
+        message: String,
+    },
+    /// The converted motion fails [`Motion::validate`].
     #[error("{file}: {source}")]
-    Motion { file: String, source: MotionError },
+    Motion {
+        /// The file's name.
+        file: String,
+        /// The motion's own check.
+        source: MotionError,
+    },
 }
 
 /// A point (marker or model output) as stored: X, Y, Z in file units (POINT:UNITS for markers,
 /// POINT:ANGLE_UNITS for angles), per frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct C3dPoint {
+    /// POINT:LABELS entry (`POINTk`, 1-based, where empty).
     pub label: String,
+    /// (X, Y, Z) per frame, in the C3D lab frame.
     pub values: Vec<[f64; 3]>,
     /// `false` where the residual is negative (no data).
     pub valid: Vec<bool>,
@@ -118,8 +163,11 @@ pub struct C3dPoint {
 /// An analog channel in physical units ((raw − OFFSET) · SCALE · GEN_SCALE), at the analog rate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct C3dAnalog {
+    /// ANALOG:LABELS entry.
     pub label: String,
+    /// ANALOG:UNITS entry as written (e.g. `N`, `Nmm`, `V`).
     pub unit: String,
+    /// Samples in physical units, [`C3dTrial::analog_samples_per_frame`] per point frame.
     pub values: Vec<f64>,
 }
 
@@ -140,7 +188,9 @@ pub struct C3dForcePlate {
 /// An EVENT group entry.
 #[derive(Clone, Debug, PartialEq)]
 pub struct C3dEvent {
+    /// EVENT:LABELS entry, e.g. `Foot Strike`, `Foot Off`.
     pub label: String,
+    /// EVENT:CONTEXTS entry, e.g. `Right`, `Left`.
     pub context: String,
     /// From the start of the capture (s).
     pub time_s: f64,
@@ -149,20 +199,27 @@ pub struct C3dEvent {
 /// A C3D file's content as stored.
 #[derive(Clone, Debug, PartialEq)]
 pub struct C3dTrial {
+    /// The file's name, for messages.
     pub file: String,
+    /// Point frame rate (Hz), from the header.
     pub frame_rate_hz: f64,
     /// C3D number of the first frame (1-based).
     pub first_frame: usize,
+    /// Number of point frames.
     pub frames: usize,
     /// POINT:UNITS (`mm`, `cm`, `m`).
     pub length_unit: String,
     /// POINT:ANGLE_UNITS (`deg` if absent).
     pub angle_unit: String,
+    /// Markers and model outputs, in POINT order.
     pub points: Vec<C3dPoint>,
     /// Analog samples per channel per point frame.
     pub analog_samples_per_frame: usize,
+    /// Analog channels, in ANALOG order.
     pub analog: Vec<C3dAnalog>,
+    /// Force plates of the FORCE_PLATFORM group, in its order.
     pub plates: Vec<C3dForcePlate>,
+    /// The EVENT group's entries.
     pub events: Vec<C3dEvent>,
 }
 
@@ -920,15 +977,22 @@ pub fn read_c3d_motion(path: &Path, options: &C3dOptions) -> Result<Motion, C3dE
 /// A C3D lab axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LabAxis {
+    /// +X.
     PlusX,
+    /// −X.
     MinusX,
+    /// +Y.
     PlusY,
+    /// −Y.
     MinusY,
+    /// +Z.
     PlusZ,
+    /// −Z.
     MinusZ,
 }
 
 impl LabAxis {
+    /// The axis as a unit vector in the C3D lab frame.
     pub fn vector(self) -> [f64; 3] {
         match self {
             LabAxis::PlusX => [1.0, 0.0, 0.0],
@@ -957,8 +1021,11 @@ pub struct AngleSource {
 /// A hip-joint-centre (or other) position: forward and up components in m.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PositionSource {
+    /// Point label (matched exactly or after a `Subject:` prefix), e.g. `RHJC`.
     pub point: String,
+    /// Motion channel of the forward component, e.g. `hip_x_r`.
     pub forward_channel: String,
+    /// Motion channel of the up component, e.g. `hip_y_r`.
     pub up_channel: String,
 }
 
@@ -976,11 +1043,14 @@ pub enum PlateAssignment {
 pub struct C3dOptions {
     /// Angle channels; the first source found for a channel wins, missing points are skipped.
     pub angles: Vec<AngleSource>,
+    /// Position channels (default `RHJC`/`LHJC` → `hip_x_r`, `hip_y_r`, …); missing points are
+    /// skipped.
     pub positions: Vec<PositionSource>,
     /// The C3D lab axis along the walking direction.
     pub forward: LabAxis,
     /// The C3D lab axis pointing up.
     pub up: LabAxis,
+    /// Which foot loads which plate (default [`PlateAssignment::NearestHeel`]).
     pub plates: PlateAssignment,
     /// Contact when the force normal to the plate exceeds this (N).
     pub contact_threshold_n: f64,
@@ -1037,9 +1107,13 @@ pub fn plug_in_gait_angles() -> Vec<AngleSource> {
 /// (N), centre of pressure (m), free moment about the up axis (N·m), zero without contact.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlateReaction {
+    /// Ground reaction force on the foot per frame (N, lab frame).
     pub force_n: Vec<[f64; 3]>,
+    /// Centre of pressure per frame (m, lab frame).
     pub cop_m: Vec<[f64; 3]>,
+    /// Free moment on the foot about the lab up axis per frame (N·m).
     pub free_moment_nm: Vec<f64>,
+    /// Whether the frame's normal force exceeds the contact threshold.
     pub contact: Vec<bool>,
 }
 
@@ -1066,6 +1140,7 @@ impl C3dTrial {
         })
     }
 
+    /// The analog channel labelled `label` (exactly).
     pub fn analog_channel(&self, label: &str) -> Option<&C3dAnalog> {
         self.analog.iter().find(|a| a.label == label)
     }

@@ -14,71 +14,122 @@ use thiserror::Error;
 /// Errors while reading a table.
 #[derive(Debug, Error)]
 pub enum TableError {
+    /// The `csv` crate could not read the text.
     #[error("{file}: {source}")]
     Csv {
+        /// The file's name.
         file: String,
+        /// The `csv` crate's error (carries the position).
         #[source]
         source: csv::Error,
     },
+    /// A quoted field is still open at the end of the file ([`check_quotes`]).
     #[error("{file} line {line}, column {column}: the quoted field opened here is not closed before the end of the file (a cut or truncated file?)")]
     UnterminatedQuote {
+        /// The file's name.
         file: String,
+        /// Line (1-based) where the quote opens.
         line: u64,
+        /// Field number (1-based) where the quote opens.
         column: usize,
     },
+    /// A row with more or fewer fields than the header.
     #[error("{file} line {line}: {found} fields, the header (line {header_line}) has {expected}")]
     Ragged {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// Fields in the row.
         found: usize,
+        /// Fields in the header.
         expected: usize,
+        /// The header's line (1-based).
         header_line: u64,
     },
+    /// Two header names equal ignoring ASCII case.
     #[error("{file} line {line}, column {second}: column '{column}' appears twice (columns {first} and {second})")]
     DuplicateColumn {
+        /// The file's name.
         file: String,
+        /// The header's line (1-based).
         line: u64,
+        /// The repeated name.
         column: String,
+        /// Column number (1-based) of its first occurrence.
         first: usize,
+        /// Column number (1-based) of the repeat.
         second: usize,
     },
+    /// A header field that is empty.
     #[error("{file} line {line}, column {column}: the header has no name for this column")]
     EmptyColumnName {
+        /// The file's name.
         file: String,
+        /// The header's line (1-based).
         line: u64,
+        /// Column number (1-based).
         column: usize,
     },
+    /// A column the reader does not know ([`CsvTable::check_columns`]).
     #[error("{file} line {line}, column {index}: unknown column '{column}'; allowed: {allowed}")]
     UnknownColumn {
+        /// The file's name.
         file: String,
+        /// The header's line (1-based).
         line: u64,
+        /// Column number (1-based).
         index: usize,
+        /// The unknown name.
         column: String,
+        /// The allowed names, for the message.
         allowed: String,
     },
+    /// A required column is absent.
     #[error("{file}: no column '{column}'")]
-    MissingColumn { file: String, column: String },
+    MissingColumn {
+        /// The file's name.
+        file: String,
+        /// The column asked for.
+        column: String,
+    },
+    /// A cell that is empty, not a number, or not finite where a number is required.
     #[error("{file} line {line}, column '{column}': '{value}' is not a finite number")]
     BadNumber {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// The column's name.
         column: String,
+        /// The cell's text.
         value: String,
     },
+    /// A table with a different number of data rows than another of the same trial.
     #[error("{file}: {found} data rows, expected {expected}")]
     RowCount {
+        /// The file's name.
         file: String,
+        /// Rows in the reference table.
         expected: usize,
+        /// Rows in this table.
         found: usize,
     },
+    /// A cell that differs from the reference table's ([`CsvTable::check_same_column`]).
     #[error(transparent)]
     Mismatch(Box<CellMismatch>),
+    /// A text cell outside a fixed set of values.
     #[error("{file} line {line}, column '{column}': unknown value '{value}' (allowed: {allowed})")]
     UnknownValue {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// The column's name.
         column: String,
+        /// The cell's text.
         value: String,
+        /// The allowed values, for the message.
         allowed: &'static str,
     },
 }
@@ -88,11 +139,17 @@ pub enum TableError {
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 #[error("{file} line {line}, column '{column}': {found}, expected {expected} (as in {reference})")]
 pub struct CellMismatch {
+    /// The file's name.
     pub file: String,
+    /// The row's line (1-based).
     pub line: u64,
+    /// The column's name in this file.
     pub column: String,
+    /// This file's cell.
     pub found: String,
+    /// The reference file's cell in the same row.
     pub expected: String,
+    /// The reference file's name.
     pub reference: String,
 }
 
@@ -290,6 +347,7 @@ impl CsvTable {
         &self.file
     }
 
+    /// The column names, in file order.
     pub fn headers(&self) -> &[String] {
         &self.headers
     }
@@ -299,6 +357,7 @@ impl CsvTable {
         self.lines.len()
     }
 
+    /// True when the table has no data rows.
     pub fn is_empty(&self) -> bool {
         self.lines.is_empty()
     }
@@ -313,6 +372,7 @@ impl CsvTable {
         self.lines.get(row).copied().unwrap_or(0)
     }
 
+    /// True when the header has `column` (exact case).
     pub fn has_column(&self, column: &str) -> bool {
         self.headers.iter().any(|h| h == column)
     }

@@ -34,16 +34,28 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// Errors reading an exoskeleton file; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum ExoFileError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The text is not valid TOML for the schema (syntax, type, missing or unknown key).
     #[error("{file}: {message}")]
-    Parse { file: String, message: String },
+    Parse {
+        /// The file's name.
+        file: String,
+        /// The TOML parser's message.
+        message: String,
+    },
+    /// A value out of range or an inconsistent set of inertia keys in one table.
     #[error("{file}: [{table}] {message}")]
     Value {
+        /// The file's name.
         file: String,
+        /// The table, e.g. `actuator.knee`.
         table: String,
+        /// The key, its value and what is allowed.
         message: String,
     },
 }
@@ -168,7 +180,8 @@ pub fn parse_exoskeleton(file: &str, text: &str) -> Result<Exoskeleton, ExoFileE
     })
 }
 
-/// Reads an exoskeleton description file.
+/// Reads an exoskeleton description file ([`crate::input::read_text`], then
+/// [`parse_exoskeleton`]).
 pub fn read_exoskeleton(path: &Path) -> Result<Exoskeleton, ExoFileError> {
     let text = crate::input::read_text(path)?;
     parse_exoskeleton(&path.display().to_string(), &text)

@@ -9,20 +9,31 @@ use std::path::Path;
 /// Errors reading a geometry file; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum GeometryFileError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The text is not valid TOML for [`GeometryFile`] (syntax, type or unknown key).
     #[error("{file}: {message}")]
-    Parse { file: String, message: String },
+    Parse {
+        /// The file's name as given.
+        file: String,
+        /// The TOML parser's message (names the key and line).
+        message: String,
+    },
 }
 
 /// The geometry file (every field optional; unknown keys are errors).
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeometryFile {
+    /// Supply pressure (MPa; default 8, `--pressure-MPa` overrides).
     #[serde(rename = "pressure_MPa")]
     pub pressure_mpa: Option<f64>,
+    /// Fraction of the supply pressure lost between pump and chamber, 0 ≤ loss < 1 (default 0).
     pub pressure_loss_fraction: Option<f64>,
+    /// Rod diameter ÷ bore for sized cylinders, 0 < ratio < 1 (default 0.5).
     pub rod_to_bore_ratio: Option<f64>,
+    /// Smallest allowed moment arm of a cylinder about its joint (mm, ≥ 0; default 10).
     pub min_moment_arm_mm: Option<f64>,
     /// Safety factor on the rods' Euler buckling load (default 3.5).
     pub buckling_safety_factor: Option<f64>,
@@ -30,8 +41,10 @@ pub struct GeometryFile {
     pub layout: Option<LayoutFile>,
     /// Joint ranges of motion (deg) for the full-range stroke, e.g. knee = [0, 120].
     pub range_of_motion_deg: Option<std::collections::BTreeMap<String, [f64; 2]>>,
+    /// `[[cylinder]]` entries; joints without one get the layout's cylinder.
     #[serde(default)]
     pub cylinder: Vec<CylinderFile>,
+    /// `[[rotary]]` entries: joints driven by a rotary vane motor instead of a cylinder.
     #[serde(default)]
     pub rotary: Vec<RotaryFile>,
 }
@@ -41,15 +54,25 @@ pub struct GeometryFile {
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LayoutFile {
+    /// a*: pelvis pin of the hip cylinder above the hip, × thigh length.
     pub a_star_t: Option<f64>,
+    /// c*: hip cylinder's anterior offset, × thigh length.
     pub c_star_t: Option<f64>,
+    /// a_t: thigh pin of the hip cylinder above the knee, × thigh length.
     pub a_t_t: Option<f64>,
+    /// b*_t: thigh pin of the knee cylinder below the hip, × thigh length.
     pub b_star_t_t: Option<f64>,
+    /// b_t: knee cylinder's posterior offset, × thigh length.
     pub b_t_t: Option<f64>,
+    /// a_l: shank pin of the knee cylinder below the knee, × shank length.
     pub a_l_l: Option<f64>,
+    /// b*_l: shank pin of the ankle cylinder below the knee, × shank length.
     pub b_star_l_l: Option<f64>,
+    /// b_l: ankle cylinder's anterior offset on the shank, × shank length.
     pub b_l_l: Option<f64>,
+    /// b_f: foot pin anterior of the ankle, × shank length.
     pub b_f_l: Option<f64>,
+    /// h_f: foot pin above the ankle, × shank length.
     pub h_f_l: Option<f64>,
 }
 
@@ -60,14 +83,23 @@ pub struct LayoutFile {
 pub struct CylinderFile {
     /// The joint it drives (hip, knee, ankle); also the default name.
     pub joint: String,
+    /// Name in the outputs (default: the joint).
     pub name: Option<String>,
+    /// Segment holding the barrel's pin (default: the layout's, for this joint).
     pub base_segment: Option<String>,
+    /// Barrel pin (x, y) in `base_segment`'s frame (m); give with `base_segment`.
     pub base_point_m: Option<[f64; 2]>,
+    /// Segment holding the rod's pin (default: the layout's, for this joint).
     pub rod_segment: Option<String>,
+    /// Rod pin (x, y) in `rod_segment`'s frame (m); give with `rod_segment`.
     pub rod_point_m: Option<[f64; 2]>,
+    /// Bore (mm); with `rod_mm` a given size, otherwise the cylinder is sized.
     pub bore_mm: Option<f64>,
+    /// Rod diameter (mm); give with `bore_mm`.
     pub rod_mm: Option<f64>,
+    /// Stroke (mm), for the stroke check.
     pub stroke_mm: Option<f64>,
+    /// Pin-to-pin length when fully retracted (mm), for the stroke check.
     pub retracted_length_mm: Option<f64>,
     /// Retracted length minus stroke (end caps, piston, glands), for the fit check.
     pub dead_length_mm: Option<f64>,
@@ -80,7 +112,9 @@ pub struct CylinderFile {
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RotaryFile {
+    /// The joint it drives (hip, knee, ankle).
     pub joint: String,
+    /// Displaced volume per radian (cm³/rad); absent: the motor is sized.
     pub displacement_cm3_per_rad: Option<f64>,
 }
 

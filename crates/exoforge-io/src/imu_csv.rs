@@ -36,24 +36,46 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::path::Path;
 
+/// Errors reading an IMU CSV; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum ImuCsvError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The CSV breaks [`crate::csv_table`]'s rules (unknown column, bad number, …).
     #[error(transparent)]
     Table(#[from] TableError),
+    /// The columns or options do not make orientations: no `time_s`, a segment with mixed or
+    /// incomplete column sets, an unusable heading or standing window, a missing alignment.
     #[error("{file}: {message}")]
-    Layout { file: String, message: String },
+    Layout {
+        /// The file's name.
+        file: String,
+        /// What is wrong and how to fix it.
+        message: String,
+    },
+    /// A value out of its allowed range (time not increasing, quaternion norm not 1 ± 0.01).
     #[error("{file} line {line}, column '{column}': {value} {problem}")]
     Value {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// The column's name.
         column: String,
+        /// The value as printed in the message.
         value: String,
+        /// What is wrong with it and what is allowed.
         problem: String,
     },
+    /// The joint-angle motion fails [`Motion::validate`].
     #[error("{file}: {source}")]
-    Motion { file: String, source: MotionError },
+    Motion {
+        /// The file's name.
+        file: String,
+        /// The motion's own check.
+        source: MotionError,
+    },
 }
 
 /// The anatomical walking direction (the x axis of the standing frame).
@@ -61,7 +83,12 @@ pub enum ImuCsvError {
 pub enum Heading {
     /// The horizontal part of this sensor axis of this segment (in the standing window, or at
     /// the first sample without a standing calibration).
-    SensorAxis { segment: String, axis: [f64; 3] },
+    SensorAxis {
+        /// The segment whose sensor gives the direction (e.g. `pelvis`).
+        segment: String,
+        /// The sensor-frame axis (x, y, z), e.g. (1, 0, 0) for the sensor's x axis.
+        axis: [f64; 3],
+    },
     /// The horizontal direction at this angle (rad) from the navigation x axis, counter-clockwise
     /// about up (for NWU: 0 = north, π/2 = west).
     Azimuth(f64),
@@ -71,9 +98,17 @@ pub enum Heading {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum OrientationFilter {
     /// Gain β (rad/s).
-    Madgwick { beta: f64 },
+    Madgwick {
+        /// Gradient-descent gain β (rad/s; default 0.1).
+        beta: f64,
+    },
     /// Gains K_p (rad/s), K_i (rad/s²).
-    Mahony { kp: f64, ki: f64 },
+    Mahony {
+        /// Proportional gain K_p (rad/s).
+        kp: f64,
+        /// Integral gain K_i (rad/s²).
+        ki: f64,
+    },
 }
 
 /// Options of [`parse_imu_csv`].
@@ -85,9 +120,11 @@ pub struct ImuOptions {
     /// `None`: the orientations are already anatomical segment frames (x anterior, y superior,
     /// z right) and are used as they are.
     pub standing: Option<(f64, f64)>,
+    /// The walking direction (default: the pelvis sensor's x axis).
     pub heading: Heading,
     /// The navigation frame's up axis (z for NWU and ENU; raw streams are filtered in NWU).
     pub nav_up: [f64; 3],
+    /// Filter for raw streams (default Madgwick, β = 0.1 rad/s).
     pub filter: OrientationFilter,
     /// Use magnetometer columns when present.
     pub use_magnetometer: bool,
@@ -103,7 +140,9 @@ pub struct ImuOptions {
 /// direction (0, 0, 1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HeadingAlignment {
+    /// The sensor-frame axis (x, y, z).
     pub sensor_axis: [f64; 3],
+    /// Its direction in anatomical coordinates during the standing trial.
     pub anatomical_direction: [f64; 3],
 }
 
@@ -127,7 +166,9 @@ impl Default for ImuOptions {
 /// Segment orientations (sensor → navigation frame) on a time base.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImuOrientations {
+    /// Sample times (s), strictly increasing.
     pub time_s: Vec<f64>,
+    /// Orientation per sample of each segment present (`pelvis`, `thigh_r`, …).
     pub segments: BTreeMap<String, Vec<Orientation>>,
     /// How each segment's orientation was obtained (for the Motion's provenance).
     pub kinds: BTreeMap<String, &'static str>,

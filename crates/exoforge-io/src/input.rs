@@ -16,18 +16,39 @@ pub const MAX_INPUT_BYTES: u64 = 256 * 1024 * 1024;
 /// Why an input file could not be read; every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
+    /// The operating system refused to open or read it.
     #[error("{file}: cannot read: {source}")]
     Io {
+        /// The path as given.
         file: String,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
+    /// The path is a directory, device, FIFO or socket.
     #[error("{file}: not a regular file ({kind}); give a file")]
-    NotRegular { file: String, kind: &'static str },
+    NotRegular {
+        /// The path as given.
+        file: String,
+        /// What it is instead, e.g. "a directory", "a character device".
+        kind: &'static str,
+    },
+    /// The file is larger than [`MAX_INPUT_BYTES`].
     #[error("{file}: {size} bytes; allowed at most {MAX_INPUT_BYTES} bytes (256 MiB)")]
-    TooLarge { file: String, size: u64 },
+    TooLarge {
+        /// The path as given.
+        file: String,
+        /// Its size (bytes), from the metadata or as read.
+        size: u64,
+    },
+    /// The file is not valid UTF-8.
     #[error("{file} line {line}: not UTF-8 text (save the file as UTF-8)")]
-    NotUtf8 { file: String, line: u64 },
+    NotUtf8 {
+        /// The file's name.
+        file: String,
+        /// 1-based line of the first invalid byte.
+        line: u64,
+    },
 }
 
 fn kind_of(meta: &std::fs::Metadata) -> &'static str {

@@ -5,6 +5,7 @@
 //! in messages go through [`number::compact`] (docs/robustness.md).
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod bsp_table;
 pub mod bundled;

@@ -16,24 +16,47 @@ use crate::csv_table::{CsvTable, TableError};
 use exoforge_core::motion::{GroundReactionTrack, Motion, MotionError, Side};
 use std::path::Path;
 
+/// Errors reading a motion CSV; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum MotionCsvError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The CSV breaks [`crate::csv_table`]'s rules (unknown column, bad number, …).
     #[error(transparent)]
     Table(#[from] TableError),
+    /// The columns do not make a motion: no or two time bases, an incomplete ground reaction,
+    /// a loaded foot without CoP, …
     #[error("{file}: {message}")]
-    Layout { file: String, message: String },
+    Layout {
+        /// The file's name.
+        file: String,
+        /// What is wrong, naming the column (and line).
+        message: String,
+    },
+    /// A value out of its allowed range (time not increasing, cycle % outside 0–100, angle
+    /// beyond ±360°).
     #[error("{file} line {line}, column '{column}': {} {problem}", crate::number::compact(*value))]
     Value {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// The column's name.
         column: String,
+        /// The value as read (in the column's unit).
         value: f64,
+        /// What is wrong with it and what is allowed.
         problem: String,
     },
+    /// The assembled motion fails [`Motion::validate`] (finite values, ≥ 3 samples, …).
     #[error("{file}: {source}")]
-    Motion { file: String, source: MotionError },
+    Motion {
+        /// The file's name.
+        file: String,
+        /// The motion's own check.
+        source: MotionError,
+    },
 }
 
 const SIDED_ANGLES: [&str; 6] = [

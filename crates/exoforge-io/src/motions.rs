@@ -15,8 +15,11 @@ use std::path::Path;
 /// A bundled motion's name, what it is and where it comes from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BundledMotionInfo {
+    /// The name to load it by (`winter-walking`, `children-walking-free`, …).
     pub name: String,
+    /// What the motion is, one line.
     pub description: String,
+    /// The publication or data set it comes from.
     pub source: String,
     /// Body mass (kg) of the trial's subject, where the source gives it.
     pub subject_mass_kg: Option<f64>,
@@ -25,9 +28,11 @@ pub struct BundledMotionInfo {
 /// A loaded motion, with the trial's own subject where the source gives one.
 #[derive(Clone, Debug)]
 pub struct LoadedMotion {
+    /// The motion itself.
     pub motion: Motion,
     /// The subject's leg chain (Winter: segment lengths from the markers).
     pub subject_leg: Option<SagittalChain>,
+    /// Body mass (kg) of the trial's subject, where the source gives it.
     pub subject_mass_kg: Option<f64>,
     /// Stature (m) of the trial's subject, where the source gives it.
     pub subject_stature_m: Option<f64>,
@@ -42,20 +47,36 @@ pub struct LoadedMotion {
     pub warnings: Vec<String>,
 }
 
+/// Why a motion could not be loaded by name or path.
 #[derive(Debug, thiserror::Error)]
 pub enum MotionLoadError {
+    /// Neither a bundled motion's name nor an existing file.
     #[error("unknown motion '{name}': not a bundled motion ({}) and not an existing file", names.join(", "))]
-    Unknown { name: String, names: Vec<String> },
+    Unknown {
+        /// The name given.
+        name: String,
+        /// The bundled motions' names.
+        names: Vec<String>,
+    },
+    /// A file whose extension has no importer.
     #[error("'{path}': unsupported motion file type; allowed: .csv (angles, or IMU orientations / raw streams), .mot, .sto, .c3d")]
-    Extension { path: String },
+    Extension {
+        /// The path given.
+        path: String,
+    },
+    /// A motion CSV's error ([`crate::motion_csv`]).
     #[error(transparent)]
     Csv(#[from] MotionCsvError),
+    /// An OpenSim `.mot`/`.sto` error ([`crate::opensim`]).
     #[error(transparent)]
     OpenSim(#[from] OpenSimError),
+    /// A C3D error ([`crate::c3d`]).
     #[error(transparent)]
     C3d(#[from] crate::c3d::C3dError),
+    /// An IMU CSV error ([`crate::imu_csv`]).
     #[error(transparent)]
     Imu(#[from] crate::imu_csv::ImuCsvError),
+    /// A bundled data file failed to read or to yield its motion (a defect of the bundled data).
     #[error("bundled data: {0}")]
     Bundled(String),
 }

@@ -42,23 +42,42 @@ use thiserror::Error;
 /// column (1-based, with its label) where there is one.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum OpenSimError {
+    /// A bad header or XML line (unknown unit, unsupported data type, malformed element, …).
     #[error("{file} line {line}: {message}")]
     Line {
+        /// The file's name.
         file: String,
+        /// The line (1-based).
         line: u64,
+        /// What is wrong and what is allowed.
         message: String,
     },
+    /// A data cell that is not a finite number, a time not after the previous one, or an angle
+    /// beyond ±[`MAX_ANGLE_DEG`].
     #[error("{file} line {line}, column {column} '{label}': '{value}' {problem}")]
     Cell {
+        /// The file's name.
         file: String,
+        /// The row's line (1-based).
         line: u64,
+        /// Column number (1-based).
         column: usize,
+        /// The column's label.
         label: String,
+        /// The cell's text.
         value: String,
+        /// What is wrong with it.
         problem: String,
     },
+    /// A problem with the file as a whole (first column not `time`, no data, a force that
+    /// cannot be assigned to a foot, …).
     #[error("{file}: {message}")]
-    File { file: String, message: String },
+    File {
+        /// The file's name.
+        file: String,
+        /// What is wrong and how to fix it.
+        message: String,
+    },
     /// The file could not be read ([`crate::input`]); the message names it.
     #[error("{0}")]
     Input(String),
@@ -435,6 +454,7 @@ impl Storage {
         self.columns.first().map_or(0, Vec::len)
     }
 
+    /// True when the storage has no data rows.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -617,6 +637,7 @@ impl Default for ReadOptions {
 /// A motion read from OpenSim files.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OpenSimMotion {
+    /// The imported motion (angles in rad, hip trajectory, ground reactions, events).
     pub motion: Motion,
     /// The knee sign used; `None` when there was no knee column.
     pub knee: Option<KneeSign>,
@@ -901,9 +922,11 @@ pub fn read_ground(
 /// foot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExternalForce {
+    /// The `<ExternalForce name=…>` attribute (inferred: the force identifier).
     pub name: String,
     /// `calcn_r`, `toes_l`, …: the `_r` / `_l` suffix gives the side.
     pub applied_to_body: String,
+    /// The foot it acts on.
     pub side: Side,
     /// Force columns: `force_identifier` + `x`, `y`, `z` (N, ground frame).
     pub force_identifier: String,
@@ -923,6 +946,7 @@ pub struct ExternalLoads {
     pub file: String,
     /// `<datafile>`, as written (not opened).
     pub datafile: Option<String>,
+    /// The forces, at most one per foot.
     pub forces: Vec<ExternalForce>,
 }
 
@@ -1135,6 +1159,7 @@ impl Default for WriteOptions {
 /// A motion as an OpenSim storage, and the channels that have no OpenSim coordinate here.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StorageExport {
+    /// The storage to write (`.mot`/`.sto`).
     pub storage: Storage,
     /// Angle and position channels not written (e.g. `hip_x_r`, `wrist_flexion_r`).
     /// Velocities, accelerations, ground reactions and events are never written.

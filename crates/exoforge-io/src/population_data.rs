@@ -25,6 +25,7 @@ pub enum PopulationSource {
 }
 
 impl PopulationSource {
+    /// The source and bundled file of `sex`'s rows, for reports.
     pub fn describe(self, sex: Sex) -> String {
         match self {
             PopulationSource::Nhanes => format!(
@@ -111,26 +112,44 @@ fn columns(
 pub struct BadRow {
     /// Line in the file (1 = header).
     pub line: u64,
+    /// What is wrong with it: the column, the value and what is allowed.
     pub message: String,
 }
 
 /// Errors reading a subjects file.
 #[derive(Debug, thiserror::Error)]
 pub enum SubjectsError {
+    /// A problem with the whole file: a required column missing or ambiguous, an unknown
+    /// `--group-by` column, no valid rows.
     #[error("{file}: {message}")]
-    File { file: String, message: String },
+    File {
+        /// The file's name.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Input(#[from] crate::input::InputError),
+    /// The CSV breaks [`crate::csv_table`]'s rules.
     #[error(transparent)]
     Table(#[from] TableError),
+    /// Rows with bad values, without `skip_invalid`; nothing is processed.
     #[error("{file}: {} bad row(s), none processed (--skip-invalid skips them):\n{}", rows.len(), rows.iter().map(|r| format!("  line {}: {}", r.line, r.message)).collect::<Vec<_>>().join("\n"))]
-    BadRows { file: String, rows: Vec<BadRow> },
+    BadRows {
+        /// The file's name.
+        file: String,
+        /// Every bad row.
+        rows: Vec<BadRow>,
+    },
 }
 
 /// A subjects file read: the valid subjects and the rows skipped.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SubjectsFile {
+    /// The valid rows as subjects, in file order.
     pub subjects: Vec<Subject>,
+    /// The bad rows skipped (empty unless `skip_invalid`).
     pub skipped: Vec<BadRow>,
 }
 

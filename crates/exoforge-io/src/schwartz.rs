@@ -32,14 +32,18 @@ pub fn motion_name(speed: &str) -> String {
 /// Mean and SD of one channel over the cycle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeanSd {
+    /// Mean across subjects, one value per cycle sample.
     pub mean: Vec<f64>,
+    /// Standard deviation across subjects (non-negative), same samples and unit as `mean`.
     pub sd: Vec<f64>,
 }
 
 /// One speed condition.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChildrenWalking {
+    /// The source's condition name, one of [`SPEEDS`].
     pub speed: String,
+    /// Cycle samples (% of the gait cycle from heel strike, 0–100 in 2 % steps).
     pub gait_cycle_pct: Vec<f64>,
     /// `hip_flexion`, `knee_flexion`, `ankle_dorsiflexion`, `pelvis_tilt` (deg).
     pub angles_deg: BTreeMap<&'static str, MeanSd>,

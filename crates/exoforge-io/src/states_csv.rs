@@ -10,40 +10,58 @@ use std::path::Path;
 /// The states of one file, row-major: `q[row][joint]` in the order of the joint names given.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointStates {
+    /// Joint positions per row (rad or m), from the `q_J` columns.
     pub q: Vec<Vec<f64>>,
+    /// Joint velocities per row (rad/s or m/s), from `qd_J`; zero where the column is absent.
     pub qd: Vec<Vec<f64>>,
+    /// Joint accelerations per row (rad/s² or m/s²), from `qdd_J`; zero where absent.
     pub qdd: Vec<Vec<f64>>,
 }
 
 impl JointStates {
+    /// Number of states (rows).
     pub fn len(&self) -> usize {
         self.q.len()
     }
+    /// True when the file has no rows.
     pub fn is_empty(&self) -> bool {
         self.q.is_empty()
     }
 }
 
+/// Errors reading a states file; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum StatesError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
+    /// The CSV breaks [`crate::csv_table`]'s rules (unknown or repeated column, bad number).
     #[error(transparent)]
     Table(#[from] TableError),
+    /// A needed `q_J`/`qd_J`/`qdd_J` column is absent.
     #[error("{file}: missing column(s) {}; the model's joints need q_J, qd_J, qdd_J for each of: {}", missing.join(", "), joints.join(", "))]
     MissingColumns {
+        /// The file's name.
         file: String,
+        /// The absent column names.
         missing: Vec<String>,
+        /// The model's movable joints.
         joints: Vec<String>,
     },
+    /// The file has a header but no data rows.
     #[error("{file}: no data rows")]
-    Empty { file: String },
+    Empty {
+        /// The file's name.
+        file: String,
+    },
 }
 
 /// Which columns a computation needs: positions only (gravity, mass matrix) or full states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Needed {
+    /// Only `q_J` is required; `qd_J`/`qdd_J` default to zero.
     Positions,
+    /// `q_J`, `qd_J` and `qdd_J` are all required.
     States,
 }
 

@@ -85,80 +85,158 @@ impl UrdfModel {
 /// joint and the value.
 #[derive(Debug, Error)]
 pub enum UrdfError {
+    /// The file could not be read ([`crate::input`]'s rules).
     #[error(transparent)]
     Io(#[from] crate::input::InputError),
     /// Any error found in a file, wrapped with the file's path.
     #[error("{}: {source}", path.display())]
     InFile {
+        /// The URDF file.
         path: PathBuf,
+        /// The error found in it.
         source: Box<UrdfError>,
     },
     /// The XML is malformed or does not follow the URDF schema (message from urdf-rs).
     #[error("malformed URDF: {message}")]
-    Parse { message: String },
+    Parse {
+        /// urdf-rs's message.
+        message: String,
+    },
     /// Elements nested deeper than [`MAX_XML_DEPTH`] (checked before urdf-rs, whose recursive
     /// reader overflows the stack on some ten thousand levels).
     #[error("line {line}: elements nested {MAX_XML_DEPTH} deep; allowed at most {MAX_XML_DEPTH} levels (a URDF needs fewer than 10)")]
-    TooDeep { line: u64 },
+    TooDeep {
+        /// Line (1-based) of the element that reaches the limit.
+        line: u64,
+    },
+    /// The robot has no `<link>` at all.
     #[error("the robot has no <link>")]
     NoLinks,
+    /// Two links with one name.
     #[error("duplicate link name '{link}'")]
-    DuplicateLink { link: String },
-    #[error("duplicate joint name '{joint}'")]
-    DuplicateJoint { joint: String },
-    #[error("joint '{joint}': unknown {role} link '{link}'")]
-    UnknownLink {
-        joint: String,
-        role: &'static str,
+    DuplicateLink {
+        /// The repeated name.
         link: String,
     },
+    /// Two joints with one name.
+    #[error("duplicate joint name '{joint}'")]
+    DuplicateJoint {
+        /// The repeated name.
+        joint: String,
+    },
+    /// A joint's parent or child names a link that does not exist.
+    #[error("joint '{joint}': unknown {role} link '{link}'")]
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// "parent" or "child".
+        role: &'static str,
+        /// The link name it gives.
+        link: String,
+    },
+    /// A link that is the child of two joints (not a tree).
     #[error(
         "link '{link}' is the child of two joints, '{first}' and '{second}': a URDF must be a tree"
     )]
     TwoParents {
+        /// The link.
         link: String,
+        /// The first joint that has it as child.
         first: String,
+        /// The second joint that has it as child.
         second: String,
     },
+    /// More than one link that is never a child (a forest, not one tree).
     #[error(
         "more than one root link (a link that is never a child): {}; a URDF must be one tree",
         quoted(roots)
     )]
-    MultipleRoots { roots: Vec<String> },
+    MultipleRoots {
+        /// The root links.
+        roots: Vec<String>,
+    },
+    /// Joints that form a closed loop.
     #[error(
         "the joints {} form a cycle through the links {}",
         quoted(joints),
         quoted(links)
     )]
     Cycle {
+        /// The links on the loop.
         links: Vec<String>,
+        /// The joints on the loop.
         joints: Vec<String>,
     },
+    /// A joint type other than revolute, continuous, prismatic or fixed.
     #[error("joint '{joint}': type '{kind}' is not supported (only revolute, continuous, prismatic and fixed)")]
-    UnsupportedJoint { joint: String, kind: String },
+    UnsupportedJoint {
+        /// The joint.
+        joint: String,
+        /// Its type, e.g. "floating", "planar".
+        kind: String,
+    },
+    /// A `<mimic>` element (coupled joints are not modelled).
     #[error("joint '{joint}': <mimic joint=\"{leader}\"> is not supported")]
-    Mimic { joint: String, leader: String },
+    Mimic {
+        /// The mimicking joint.
+        joint: String,
+        /// The joint it would follow.
+        leader: String,
+    },
+    /// A joint axis that is zero or not finite.
     #[error("joint '{joint}': axis ({}, {}, {}) is zero or not finite; allowed: a finite non-zero vector", compact(axis[0]), compact(axis[1]), compact(axis[2]))]
-    BadAxis { joint: String, axis: [f64; 3] },
+    BadAxis {
+        /// The joint.
+        joint: String,
+        /// The axis as written (joint frame).
+        axis: [f64; 3],
+    },
+    /// A revolute or prismatic joint without the `<limit>` the URDF specification requires.
     #[error("joint '{joint}' of type {kind} has no <limit>, which the URDF specification requires (use 'continuous' for an unlimited revolute joint)")]
-    MissingLimit { joint: String, kind: String },
+    MissingLimit {
+        /// The joint.
+        joint: String,
+        /// Its type.
+        kind: String,
+    },
+    /// A `<limit>` with a NaN, a negative effort or velocity, or lower above upper.
     #[error("joint '{joint}': {reason}")]
-    BadLimit { joint: String, reason: String },
+    BadLimit {
+        /// The joint.
+        joint: String,
+        /// Which limit, its value and what is allowed.
+        reason: String,
+    },
+    /// A link with a negative mass.
     #[error("link '{link}': negative mass {} kg; allowed: ≥ 0", compact(*mass_kg))]
-    NegativeMass { link: String, mass_kg: f64 },
+    NegativeMass {
+        /// The link.
+        link: String,
+        /// Its `<mass value>` (kg).
+        mass_kg: f64,
+    },
+    /// An inertia tensor that is not finite, not positive semi-definite or breaks the
+    /// triangle inequality.
     #[error("link '{link}': non-physical inertia (ixx={ixx}, ixy={ixy}, ixz={ixz}, iyy={iyy}, iyz={iyz}, izz={izz} kg·m²): {reason}", ixx = compact(tensor[0]), ixy = compact(tensor[1]), ixz = compact(tensor[2]), iyy = compact(tensor[3]), iyz = compact(tensor[4]), izz = compact(tensor[5]))]
     BadInertia {
+        /// The link.
         link: String,
+        /// (ixx, ixy, ixz, iyy, iyz, izz) as written (kg·m², about the CoM in the inertial frame).
         tensor: [f64; 6],
+        /// Which condition fails.
         reason: String,
     },
     /// A non-finite number in an `<origin>` (`what` says which element).
     #[error("{what}: <origin> has a non-finite value (xyz = {xyz:?}, rpy = {rpy:?})")]
     NonFiniteOrigin {
+        /// The element, e.g. `joint 'knee'` or `link 'thigh' <inertial>`.
         what: String,
+        /// Its translation (m).
         xyz: [f64; 3],
+        /// Its roll, pitch, yaw (rad).
         rpy: [f64; 3],
     },
+    /// The model builder refused the parsed tree ([`ModelError`]).
     #[error("building the model: {0}")]
     Model(#[from] ModelError),
 }
