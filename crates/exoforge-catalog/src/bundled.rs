@@ -7,9 +7,11 @@ use crate::fields::Category;
 /// One bundled CSV file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BundledFile {
+    /// The table its rows go into.
     pub category: Category,
     /// Path in the repository.
     pub path: &'static str,
+    /// The file's CSV text.
     pub text: &'static str,
 }
 

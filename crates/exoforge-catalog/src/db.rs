@@ -36,6 +36,7 @@ pub enum Origin {
 }
 
 impl Origin {
+    /// The stored text: `bundled` or `user`.
     pub fn as_str(self) -> &'static str {
         match self {
             Origin::Bundled => "bundled",
@@ -55,7 +56,9 @@ impl Origin {
 /// `gearbox`, `strain-wave`, `spring`, …).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Selection {
+    /// The table.
     pub category: Category,
+    /// One `kind` within it (canonical spelling); `None`: the whole table.
     pub kind: Option<&'static str>,
 }
 
@@ -110,7 +113,9 @@ impl Selection {
 /// What to list or export: tables/kinds (empty: everything) and a filter.
 #[derive(Clone, Debug, Default)]
 pub struct Query {
+    /// Tables or kinds to include; empty: every table.
     pub selections: Vec<Selection>,
+    /// Rows must match it; `None`: every row.
     pub filter: Option<Filter>,
 }
 
@@ -155,7 +160,9 @@ impl Query {
 /// One stored row with its registry data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
+    /// The row's fields.
     pub record: Record,
+    /// Bundled or the user's.
     pub origin: Origin,
     /// UTC, ISO 8601.
     pub added_at: String,
@@ -173,13 +180,19 @@ impl Entry {
 /// A saved design run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignRun {
+    /// Row id in `design_runs`.
     pub id: i64,
+    /// The name it was saved under (not empty).
     pub name: String,
     /// UTC, ISO 8601.
     pub created_at: String,
+    /// Exoforge's version that saved it.
     pub exoforge_version: String,
+    /// The run's inputs as JSON, as given by the caller.
     pub inputs: serde_json::Value,
+    /// The run's results as JSON, as given by the caller.
     pub results: serde_json::Value,
+    /// Free text.
     pub notes: String,
 }
 
@@ -195,7 +208,9 @@ pub enum NewCatalog {
 /// How to open a catalog.
 #[derive(Clone, Debug)]
 pub struct OpenOptions {
+    /// How long to wait for another writer (default [`DEFAULT_BUSY_TIMEOUT`]).
     pub busy_timeout: Duration,
+    /// What a newly created file is filled with (default the bundled data).
     pub new_catalog: NewCatalog,
     /// Open an existing catalog without writing (for commands that only read: list, show,
     /// export, info): works on a read-only file, folder or medium. Writes then fail with
@@ -235,7 +250,9 @@ fn immutable_uri(path: &Path) -> Option<String> {
 /// A migration done when opening.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Migrated {
+    /// The file's schema version before.
     pub from: usize,
+    /// The schema version after ([`crate::schema::LATEST_VERSION`]).
     pub to: usize,
     /// The copy of the database taken before migrating.
     pub backup: Option<PathBuf>,
@@ -255,7 +272,9 @@ pub enum ResetMode {
 /// Row counts of a table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct TableStats {
+    /// Bundled rows present (edited or not).
     pub bundled: usize,
+    /// The user's rows.
     pub user: usize,
     /// Bundled rows edited since.
     pub edited: usize,
@@ -264,19 +283,24 @@ pub struct TableStats {
 /// Row counts of the catalog.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct Stats {
+    /// Counts per table.
     pub tables: BTreeMap<Category, TableStats>,
+    /// Saved design runs.
     pub design_runs: usize,
     /// Bundled rows that were removed.
     pub bundled_removed: usize,
 }
 
 impl Stats {
+    /// Parts in every table, bundled and the user's.
     pub fn total(&self) -> usize {
         self.tables.values().map(|t| t.bundled + t.user).sum()
     }
+    /// The user's parts in every table.
     pub fn user(&self) -> usize {
         self.tables.values().map(|t| t.user).sum()
     }
+    /// Edited bundled parts in every table.
     pub fn edited(&self) -> usize {
         self.tables.values().map(|t| t.edited).sum()
     }

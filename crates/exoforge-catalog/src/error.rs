@@ -25,6 +25,7 @@ pub struct RowError {
     pub row: usize,
     /// The row's part key, if it has one.
     pub part: Option<String>,
+    /// Every bad value of the row.
     pub problems: Vec<CellProblem>,
 }
 
@@ -104,6 +105,7 @@ impl fmt::Display for ImportError {
 pub struct InvalidPart {
     /// What was being done (`add`, `edit 323772`, `TOML file part.toml`).
     pub context: String,
+    /// The row's problems.
     pub row: RowError,
 }
 
@@ -114,29 +116,53 @@ impl fmt::Display for InvalidPart {
     }
 }
 
+/// Every error of the catalog; [`CatalogError::is_input`] tells the user's from Exoforge's.
 #[derive(Debug, thiserror::Error)]
 pub enum CatalogError {
     /// The file is not an Exoforge catalog (not SQLite, or another program's database).
     #[error(
         "{path}: {reason}; the file was left untouched (pass another --catalog, or move it away)"
     )]
-    NotACatalog { path: PathBuf, reason: String },
+    NotACatalog {
+        /// The file.
+        path: PathBuf,
+        /// Why it is not one (a folder, not SQLite, another program's database).
+        reason: String,
+    },
     /// Our database, damaged.
     #[error("{path}: the catalog is damaged ({detail}); the file was left untouched (restore a backup, or pass another --catalog)")]
-    Corrupt { path: PathBuf, detail: String },
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// SQLite's or the integrity check's finding.
+        detail: String,
+    },
     /// Written by a newer Exoforge.
     #[error("{path}: written by a newer Exoforge (schema version {found}; this build knows versions up to {known}); the file was left untouched")]
     TooNew {
+        /// The file.
         path: PathBuf,
+        /// Its schema version.
         found: i64,
+        /// The newest version this build knows.
         known: usize,
     },
     /// Another process holds the write lock longer than the busy timeout.
     #[error("{path}: the catalog is busy: another process held its write lock for more than {timeout_ms} ms; nothing was changed, try again")]
-    Busy { path: PathBuf, timeout_ms: u64 },
+    Busy {
+        /// The file.
+        path: PathBuf,
+        /// How long it waited (ms).
+        timeout_ms: u64,
+    },
     /// The database cannot be opened or written (permissions, read-only medium, disk full).
     #[error("{path}: {detail}")]
-    Unavailable { path: PathBuf, detail: String },
+    Unavailable {
+        /// The file.
+        path: PathBuf,
+        /// What the system refused, and how to fix it.
+        detail: String,
+    },
     /// An import that wrote nothing.
     #[error("{0}")]
     Import(Box<ImportError>),
@@ -146,8 +172,11 @@ pub enum CatalogError {
     /// No such part.
     #[error("no part {key:?} in the catalog{hint} (catalog file {})", path.display())]
     UnknownPart {
+        /// The key asked for.
         key: String,
+        /// Appended to the message: similar keys, or why the part is gone (may be empty).
         hint: String,
+        /// The catalog file searched.
         path: PathBuf,
     },
     /// A bad `--where`, `--kind`, `--set`, TOML file, …
@@ -156,19 +185,25 @@ pub enum CatalogError {
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
     /// An SQLite failure that is Exoforge's fault.
     #[error("catalog database error ({path}): {source}")]
     Sqlite {
+        /// The catalog file.
         path: PathBuf,
+        /// SQLite's error.
         source: rusqlite::Error,
     },
     /// A failing migration.
     #[error("catalog migration failed ({path}): {source}")]
     Migration {
+        /// The catalog file.
         path: PathBuf,
+        /// The migration library's error.
         source: Box<rusqlite_migration::Error>,
     },
     /// A broken invariant (a bug).
@@ -193,4 +228,5 @@ impl CatalogError {
     }
 }
 
+/// The catalog's result type.
 pub type Result<T, E = CatalogError> = std::result::Result<T, E>;

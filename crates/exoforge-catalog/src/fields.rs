@@ -15,14 +15,20 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Category {
+    /// Electric motors and integrated actuators (`motors`).
     Motor,
+    /// Gearboxes (`gearboxes`).
     Gearbox,
+    /// Hydraulic cylinders (`hydraulic_cylinders`).
     Cylinder,
+    /// Rotary hydraulic actuators (`rotary_hydraulic_actuators`).
     RotaryHydraulic,
+    /// Torsion springs (`torsion_springs`).
     Spring,
 }
 
 impl Category {
+    /// Every table, in catalog order.
     pub const ALL: [Category; 5] = [
         Category::Motor,
         Category::Gearbox,
@@ -214,24 +220,43 @@ pub(crate) fn canonical_choice(options: &[&'static str], text: &str) -> Option<&
 /// Physical quantity of a numeric column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
+    /// N·m (also mN·m).
     Torque,
+    /// rad/s (also rpm).
     AngularVelocity,
+    /// A (also mA).
     Current,
+    /// V.
     Voltage,
+    /// W (also kW).
     Power,
+    /// Ω (also mΩ).
     Resistance,
+    /// H (also mH, µH).
     Inductance,
+    /// Moment of inertia, kg·m² (also g·cm², kg·cm²).
     Inertia,
+    /// N·m/A (also mN·m/A).
     TorqueConstant,
+    /// rad/s/V (also rpm/V).
     SpeedConstant,
+    /// K/W.
     ThermalResistance,
+    /// s (also ms, h).
     Time,
+    /// Absolute temperature, K (also °C).
     Temperature,
+    /// kg (also g).
     Mass,
+    /// m (also mm).
     Length,
+    /// Pa (also MPa, bar).
     Pressure,
+    /// Displaced volume per angle, m³/rad (also cm³/rad, cm³/rev).
     Displacement,
+    /// N·m/rad (also N·m/deg, N·m/arcmin).
     RotationalStiffness,
+    /// rad (also deg, arcmin).
     Angle,
     /// 0–1, or `_pct`.
     Fraction,
@@ -451,8 +476,11 @@ impl Quantity {
 /// The type of a column.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FieldType {
+    /// A number of this quantity, stored in SI.
     Real(Quantity),
+    /// An integer.
     Integer,
+    /// Free text.
     Text,
     /// Text restricted to these values.
     Choice(&'static [&'static str]),
@@ -461,6 +489,7 @@ pub enum FieldType {
 /// A value's validation rule (the same rule is a `CHECK` constraint of the table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Rule {
+    /// No constraint.
     Any,
     /// > 0.
     Positive,
@@ -493,8 +522,11 @@ pub struct FieldSpec {
     pub name: &'static str,
     /// SQL column name, with the SI unit (`nominal_torque_Nm`).
     pub column: &'static str,
+    /// The column's type (and quantity).
     pub ty: FieldType,
+    /// The validation rule.
     pub rule: Rule,
+    /// True if a row must have a value (NOT NULL).
     pub required: bool,
     /// One line for the docs and `show`.
     pub doc: &'static str,
@@ -1186,16 +1218,22 @@ pub const SPRING_FIELDS: &[FieldSpec] = &[
 /// One value of a row, in SI.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// No value.
     Null,
+    /// A number in SI.
     Real(f64),
+    /// An integer (pole pairs, flags).
     Integer(i64),
+    /// Text (keys, kinds, sources, JSON columns).
     Text(String),
 }
 
 impl Value {
+    /// True for [`Value::Null`].
     pub fn is_null(&self) -> bool {
         matches!(self, Value::Null)
     }
+    /// A real or integer value as `f64`; `None` for NULL and text.
     pub fn as_f64(&self) -> Option<f64> {
         match self {
             Value::Real(v) => Some(*v),
@@ -1203,6 +1241,7 @@ impl Value {
             _ => None,
         }
     }
+    /// A text value; `None` otherwise.
     pub fn as_str(&self) -> Option<&str> {
         match self {
             Value::Text(s) => Some(s),
@@ -1224,7 +1263,9 @@ impl Value {
 /// One row of a table: a value per field of its category, in SI.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Record {
+    /// The table.
     pub category: Category,
+    /// One value per field of [`Category::fields`], in that order.
     pub values: Vec<Value>,
 }
 
@@ -1250,9 +1291,11 @@ impl Record {
             None => false,
         }
     }
+    /// A numeric field by base or column name (SI); `None` if absent, NULL or text.
     pub fn real(&self, name: &str) -> Option<f64> {
         self.get(name).and_then(Value::as_f64)
     }
+    /// A text field by base or column name; `None` if absent, NULL or not text.
     pub fn text(&self, name: &str) -> Option<&str> {
         self.get(name).and_then(Value::as_str)
     }

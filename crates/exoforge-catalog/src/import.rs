@@ -49,6 +49,7 @@ impl Default for ImportOptions {
 pub struct ImportSummary {
     /// Rows written.
     pub rows: usize,
+    /// Rows written per table.
     pub by_category: BTreeMap<Category, usize>,
     /// Existing parts replaced (`replace`).
     pub replaced: usize,

@@ -25,6 +25,7 @@
 //! ([`fields`]). Schema, bundled sources and CLI: `docs/catalog.md`.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod bundled;
 mod db;

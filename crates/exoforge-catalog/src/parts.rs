@@ -155,10 +155,10 @@ quantity_field!(
 );
 
 macro_rules! choice_enum {
-    ($(#[$m:meta])* $name:ident { $($variant:ident => $text:literal),* $(,)? }) => {
+    ($(#[$m:meta])* $name:ident { $($(#[$vm:meta])* $variant:ident => $text:literal),* $(,)? }) => {
         $(#[$m])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-        pub enum $name { $(#[serde(rename = $text)] $variant),* }
+        pub enum $name { $($(#[$vm])* #[serde(rename = $text)] $variant),* }
         impl $name {
             /// Every value.
             pub const ALL: &'static [$name] = &[$($name::$variant),*];
@@ -201,24 +201,34 @@ macro_rules! choice_enum {
 choice_enum!(
     /// Motor kinds.
     MotorKind {
+        /// Brushless motor with housing and bearings (`brushless`).
         Brushless => "brushless",
+        /// Brushed DC motor (`brushed`).
         Brushed => "brushed",
+        /// Frameless kit, rotor and stator without housing or bearings (`frameless`).
         Frameless => "frameless",
+        /// Integrated motor + reducer actuator, ratings at the output flange and
+        /// `integrated_ratio` the reducer (`quasi-direct-drive`).
         QuasiDirectDrive => "quasi-direct-drive",
     }
 );
 choice_enum!(
     /// Gearbox kinds.
     GearboxKind {
+        /// Strain-wave (harmonic) gear (`strain-wave`).
         StrainWave => "strain-wave",
+        /// Planetary gear (`planetary`).
         Planetary => "planetary",
+        /// Cycloidal gear (`cycloidal`).
         Cycloidal => "cycloidal",
     }
 );
 choice_enum!(
     /// What a rated life means: L10 (90 % of units reach it) or L50 (the average life).
     LifeConvention {
+        /// The life 90 % of units reach.
         L10 => "L10",
+        /// The life 50 % of units reach (the average life).
         L50 => "L50",
     }
 );
@@ -236,12 +246,16 @@ impl fmt::Display for Missing {
 /// One check and what it lacks for one part.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CheckStatus {
+    /// The check's short name, e.g. `continuous-torque`.
     pub check: &'static str,
+    /// What the check compares, one line.
     pub doc: &'static str,
+    /// Column groups the part lacks, each needing one of its columns.
     pub missing: Vec<Missing>,
 }
 
 impl CheckStatus {
+    /// True when the part has every column the check needs.
     pub fn available(&self) -> bool {
         self.missing.is_empty()
     }
@@ -261,8 +275,9 @@ macro_rules! checks_enum {
     }) => {
         $(#[$m])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-        pub enum $name { $($(#[$vm])* $variant),* }
+        pub enum $name { $($(#[$vm])* #[doc = $doc] $variant),* }
         impl $name {
+            /// Every check, in report order.
             pub const ALL: &'static [$name] = &[$($name::$variant),*];
             /// Short name.
             pub fn name(self) -> &'static str {
@@ -365,45 +380,81 @@ part_struct!(
     Motor: Category::Motor {
         /// The catalog key.
         part: String,
+        /// The maker's order number, as printed (not unique: editions of one part share it).
         part_number: Option<String>,
+        /// Motor kind (brushless, brushed, frameless, quasi-direct-drive).
         kind: MotorKind,
+        /// Manufacturer.
         manufacturer: Option<String>,
+        /// Product family (EC 90 flat, EC-i 40, AK80-9, …).
         family: Option<String>,
+        /// Variant within the family (sensor, cover, winding, …).
         variant: Option<String>,
+        /// Assigned power rating (W; column `assigned_power_W`).
         assigned_power: Option<Power>,
+        /// Nominal voltage (V; column `nominal_voltage_V`).
         nominal_voltage: Option<Voltage>,
+        /// No-load speed at nominal voltage (rad/s; column `no_load_speed_radps`).
         no_load_speed: Option<AngularVelocity>,
+        /// No-load current (A; column `no_load_current_A`).
         no_load_current: Option<Current>,
+        /// Nominal speed (rad/s; column `nominal_speed_radps`).
         nominal_speed: Option<AngularVelocity>,
         /// Max. continuous torque.
         nominal_torque: Option<Torque>,
+        /// Nominal current, the max. continuous current (A; column `nominal_current_A`).
         nominal_current: Option<Current>,
+        /// Stall torque at nominal voltage (N·m; column `stall_torque_Nm`).
         stall_torque: Option<Torque>,
+        /// Stall (starting) current (A; column `stall_current_A`).
         stall_current: Option<Current>,
+        /// Continuous torque at standstill, as frameless/servo datasheets give it (N·m; column `continuous_stall_torque_Nm`).
         continuous_stall_torque: Option<Torque>,
+        /// Continuous current at standstill (A; column `continuous_stall_current_A`).
         continuous_stall_current: Option<Current>,
+        /// Peak (momentary, current-limited) torque (N·m; column `peak_torque_Nm`).
         peak_torque: Option<Torque>,
+        /// Peak current (A; column `peak_current_A`).
         peak_current: Option<Current>,
+        /// Maximum permissible speed (rad/s; column `max_speed_radps`).
         max_speed: Option<AngularVelocity>,
         /// Fraction.
         max_efficiency: Option<f64>,
+        /// Torque constant of the motor itself (N·m/A; column `torque_constant_Nm_per_A`).
         torque_constant: Option<TorqueConstant>,
+        /// Speed constant (rad/s/V; column `speed_constant_radps_per_V`).
         speed_constant: Option<SpeedConstant>,
+        /// Terminal resistance, phase to phase (Ω; column `terminal_resistance_ohm`).
         terminal_resistance: Option<Resistance>,
+        /// Terminal inductance, phase to phase (H; column `terminal_inductance_H`).
         terminal_inductance: Option<Inductance>,
+        /// Rotor inertia (kg·m²; column `rotor_inertia_kgm2`).
         rotor_inertia: Option<Inertia>,
+        /// Thermal resistance winding–housing (K/W; column `thermal_resistance_winding_housing_K_per_W`).
         thermal_resistance_winding_housing: Option<ThermalResistance>,
+        /// Thermal resistance housing–ambient (K/W; column `thermal_resistance_housing_ambient_K_per_W`).
         thermal_resistance_housing_ambient: Option<ThermalResistance>,
+        /// Thermal time constant of the winding (s; column `thermal_time_constant_winding_s`).
         thermal_time_constant_winding: Option<Time>,
+        /// Thermal time constant of the motor (s; column `thermal_time_constant_motor_s`).
         thermal_time_constant_motor: Option<Time>,
+        /// Maximum permissible winding temperature (K; column `max_winding_temperature_K`).
         max_winding_temperature: Option<Temperature>,
+        /// Number of pole pairs.
         pole_pairs: Option<u32>,
+        /// Ratio of a gear built into the actuator; when set, torques and speeds are at its output.
         integrated_ratio: Option<f64>,
+        /// Backlash of the integrated gear (rad; column `backlash_rad`).
         backlash: Option<Angle>,
+        /// Mass (kg; column `mass_kg`).
         mass: Option<Mass>,
+        /// Price in `currency`, as printed.
         price: Option<f64>,
+        /// ISO 4217 code of the price.
         currency: Option<String>,
+        /// Where the figures come from (document, edition, page, who transcribed them).
         source: String,
+        /// Doubts, conventions, figures seen but not stored.
         notes: String,
         /// The row's identity is not established (its notes say why).
         identity_uncertain: bool,
@@ -465,39 +516,69 @@ impl Motor {
 part_struct!(
     /// A gearbox (strain wave, planetary, cycloidal).
     Gearbox: Category::Gearbox {
+        /// Exoforge's key of the row: unique over the whole catalog (defaults to part_number).
         part: String,
+        /// The maker's order number, as printed (not unique: editions of one part share it).
         part_number: Option<String>,
+        /// Gearbox kind (strain-wave, planetary, cycloidal).
         kind: GearboxKind,
+        /// Manufacturer.
         manufacturer: Option<String>,
+        /// Series (CSG, SHG, CSF-2UH, AF, …).
         series: Option<String>,
+        /// Size as printed (14, 20, 042, …).
         size: Option<String>,
         /// Input speed / output speed, ≥ 1.
         ratio: f64,
+        /// Rated output torque (N·m; column `rated_torque_Nm`).
         rated_torque: Option<Torque>,
+        /// Input speed at which the rated torque is given (rad/s; column `rated_input_speed_radps`).
         rated_input_speed: Option<AngularVelocity>,
+        /// Limit for the average load torque (N·m; column `average_torque_limit_Nm`).
         average_torque_limit: Option<Torque>,
+        /// Limit for repeated peak torque, start/stop (N·m; column `repeated_peak_torque_Nm`).
         repeated_peak_torque: Option<Torque>,
+        /// Limit for momentary peak torque, collision or emergency stop (N·m; column `momentary_peak_torque_Nm`).
         momentary_peak_torque: Option<Torque>,
+        /// Maximum input speed (rad/s; column `max_input_speed_radps`).
         max_input_speed: Option<AngularVelocity>,
+        /// Limit for the average input speed (rad/s; column `average_input_speed_radps`).
         average_input_speed: Option<AngularVelocity>,
+        /// Moment of inertia at the input (kg·m²; column `input_inertia_kgm2`).
         input_inertia: Option<Inertia>,
+        /// Torsional stiffness, a single value (N·m/rad; column `torsional_stiffness_Nm_per_rad`).
         torsional_stiffness: Option<RotationalStiffness>,
+        /// Strain-wave stiffness curve: end of the K1 region (N·m; column `stiffness_t1_Nm`).
         stiffness_t1: Option<Torque>,
+        /// Strain-wave stiffness curve: end of the K2 region (N·m; column `stiffness_t2_Nm`).
         stiffness_t2: Option<Torque>,
+        /// Stiffness from 0 to T1 (N·m/rad; column `stiffness_k1_Nm_per_rad`).
         stiffness_k1: Option<RotationalStiffness>,
+        /// Stiffness from T1 to T2 (N·m/rad; column `stiffness_k2_Nm_per_rad`).
         stiffness_k2: Option<RotationalStiffness>,
+        /// Stiffness above T2 (N·m/rad; column `stiffness_k3_Nm_per_rad`).
         stiffness_k3: Option<RotationalStiffness>,
+        /// No-load starting torque at the input (N·m; column `starting_torque_Nm`).
         starting_torque: Option<Torque>,
+        /// No-load back-driving torque at the output (N·m; column `backdriving_torque_Nm`).
         backdriving_torque: Option<Torque>,
+        /// Backlash (rad; column `backlash_rad`).
         backlash: Option<Angle>,
         /// Fraction.
         efficiency: Option<f64>,
+        /// Mass (kg; column `mass_kg`).
         mass: Option<Mass>,
+        /// Rated life at the rated torque and input speed (s; column `rated_life_s`).
         rated_life: Option<Time>,
+        /// What the rated life means: L10 (90 % survive) or L50 (average life).
         life_convention: Option<LifeConvention>,
+        /// Price in `currency`, as printed.
         price: Option<f64>,
+        /// ISO 4217 code of the price.
         currency: Option<String>,
+        /// Where the figures come from (document, edition, page, who transcribed them).
         source: String,
+        /// Doubts, conventions, figures seen but not stored.
         notes: String,
         /// The row's identity is not established (its notes say why).
         identity_uncertain: bool,
@@ -539,10 +620,15 @@ pub enum Stiffness {
     Linear(RotationalStiffness),
     /// The strain-wave three-slope curve: K1 up to T1, K2 up to T2, K3 above.
     ThreeSlope {
+        /// Torque at the end of the K1 region (N·m).
         t1: Torque,
+        /// Torque at the end of the K2 region (N·m).
         t2: Torque,
+        /// Stiffness from 0 to T1 (N·m/rad).
         k1: RotationalStiffness,
+        /// Stiffness from T1 to T2 (N·m/rad).
         k2: RotationalStiffness,
+        /// Stiffness above T2 (N·m/rad).
         k3: RotationalStiffness,
     },
 }
@@ -598,19 +684,33 @@ impl Gearbox {
 part_struct!(
     /// A hydraulic cylinder.
     Cylinder: Category::Cylinder {
+        /// Exoforge's key of the row: unique over the whole catalog (defaults to part_number).
         part: String,
+        /// The maker's order number, as printed (not unique: editions of one part share it).
         part_number: Option<String>,
+        /// Manufacturer.
         manufacturer: Option<String>,
+        /// Product series, as printed.
         series: Option<String>,
+        /// Piston (bore) diameter (m; column `bore_m`).
         bore: Option<Length>,
+        /// Rod diameter (m; column `rod_m`).
         rod: Option<Length>,
+        /// Stroke (m; column `stroke_m`).
         stroke: Option<Length>,
+        /// Length between the mounting points, retracted (m; column `retracted_length_m`).
         retracted_length: Option<Length>,
+        /// Maximum working pressure (Pa; column `max_pressure_Pa`).
         max_pressure: Option<Pressure>,
+        /// Mass (kg; column `mass_kg`).
         mass: Option<Mass>,
+        /// Price in `currency`, as printed.
         price: Option<f64>,
+        /// ISO 4217 code of the price.
         currency: Option<String>,
+        /// Where the figures come from (document, edition, page, who transcribed them).
         source: String,
+        /// Doubts, conventions, figures seen but not stored.
         notes: String,
         /// The row's identity is not established (its notes say why).
         identity_uncertain: bool,
@@ -651,18 +751,31 @@ impl Cylinder {
 part_struct!(
     /// A rotary hydraulic actuator (vane motor, rotary motor).
     RotaryHydraulic: Category::RotaryHydraulic {
+        /// Exoforge's key of the row: unique over the whole catalog (defaults to part_number).
         part: String,
+        /// The maker's order number, as printed (not unique: editions of one part share it).
         part_number: Option<String>,
+        /// Manufacturer.
         manufacturer: Option<String>,
+        /// Product series, as printed.
         series: Option<String>,
+        /// Displaced volume per radian (m³/rad; column `displacement_m3_per_rad`).
         displacement: Option<Displacement>,
+        /// Maximum working pressure (Pa; column `max_pressure_Pa`).
         max_pressure: Option<Pressure>,
+        /// Maximum output torque (N·m; column `max_torque_Nm`).
         max_torque: Option<Torque>,
+        /// Range of rotation of a vane motor (rad; column `rotation_range_rad`).
         rotation_range: Option<Angle>,
+        /// Mass (kg; column `mass_kg`).
         mass: Option<Mass>,
+        /// Price in `currency`, as printed.
         price: Option<f64>,
+        /// ISO 4217 code of the price.
         currency: Option<String>,
+        /// Where the figures come from (document, edition, page, who transcribed them).
         source: String,
+        /// Doubts, conventions, figures seen but not stored.
         notes: String,
         /// The row's identity is not established (its notes say why).
         identity_uncertain: bool,
@@ -690,19 +803,33 @@ checks_enum!(
 part_struct!(
     /// A torsion spring for a series elastic actuator.
     TorsionSpring: Category::Spring {
+        /// Exoforge's key of the row: unique over the whole catalog (defaults to part_number).
         part: String,
+        /// The maker's order number, as printed (not unique: editions of one part share it).
         part_number: Option<String>,
+        /// Manufacturer.
         manufacturer: Option<String>,
+        /// Product series, as printed.
         series: Option<String>,
+        /// Nominal torsional stiffness (N·m/rad; column `stiffness_Nm_per_rad`).
         stiffness: Option<RotationalStiffness>,
+        /// Lowest stiffness of a printed range (N·m/rad; column `stiffness_min_Nm_per_rad`).
         stiffness_min: Option<RotationalStiffness>,
+        /// Highest stiffness of a printed range (N·m/rad; column `stiffness_max_Nm_per_rad`).
         stiffness_max: Option<RotationalStiffness>,
+        /// Maximum deflection (rad; column `max_deflection_rad`).
         max_deflection: Option<Angle>,
+        /// Maximum torque (N·m; column `max_torque_Nm`).
         max_torque: Option<Torque>,
+        /// Mass (kg; column `mass_kg`).
         mass: Option<Mass>,
+        /// Price in `currency`, as printed.
         price: Option<f64>,
+        /// ISO 4217 code of the price.
         currency: Option<String>,
+        /// Where the figures come from (document, edition, page, who transcribed them).
         source: String,
+        /// Doubts, conventions, figures seen but not stored.
         notes: String,
         /// The row's identity is not established (its notes say why).
         identity_uncertain: bool,
@@ -740,14 +867,20 @@ impl TorsionSpring {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "category", rename_all = "kebab-case")]
 pub enum Part {
+    /// A row of `motors`.
     Motor(Motor),
+    /// A row of `gearboxes`.
     Gearbox(Gearbox),
+    /// A row of `hydraulic_cylinders`.
     Cylinder(Cylinder),
+    /// A row of `rotary_hydraulic_actuators`.
     RotaryHydraulic(RotaryHydraulic),
+    /// A row of `torsion_springs`.
     Spring(TorsionSpring),
 }
 
 impl Part {
+    /// The table it belongs to.
     pub fn category(&self) -> Category {
         match self {
             Part::Motor(_) => Category::Motor,
@@ -767,6 +900,8 @@ impl Part {
             Part::Spring(p) => &p.part,
         }
     }
+    /// From a row of any table, by its category; [`CatalogError::Internal`] if a field is
+    /// missing or of the wrong type.
     pub fn from_record(r: &Record) -> Result<Self> {
         Ok(match r.category {
             Category::Motor => Part::Motor(Motor::from_record(r)?),
@@ -776,6 +911,7 @@ impl Part {
             Category::Spring => Part::Spring(TorsionSpring::from_record(r)?),
         })
     }
+    /// As a row of its table.
     pub fn to_record(&self) -> Record {
         match self {
             Part::Motor(p) => p.to_record(),

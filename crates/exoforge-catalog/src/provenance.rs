@@ -114,6 +114,7 @@ pub fn inertia_from_mechanical_time_constant(tau_m_s: f64, kt_nm_per_a: f64, r_o
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Derivation {
+    /// The rule applied.
     pub rule: DerivationRule,
     /// What the rule was applied to, in words ("estimated: same frame as 500267").
     pub basis: String,
@@ -165,6 +166,7 @@ impl Derived {
     pub fn to_json(&self) -> Option<String> {
         (!self.0.is_empty()).then(|| serde_json::to_string(&self.0).unwrap_or_default())
     }
+    /// True when no figure is derived.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
@@ -183,6 +185,7 @@ impl FieldSources {
     pub fn to_json(&self) -> Option<String> {
         (!self.0.is_empty()).then(|| serde_json::to_string(&self.0).unwrap_or_default())
     }
+    /// True when every figure is from the row's source.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
@@ -193,6 +196,7 @@ impl FieldSources {
 pub struct DerivedField<'a> {
     /// SI column name (`rotor_inertia_kgm2`).
     pub column: &'a str,
+    /// How it was derived.
     pub derivation: &'a Derivation,
 }
 
