@@ -3,6 +3,7 @@
 //! design report ([`design_report`]). Strings in, strings out: no physics, no files.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod design_report;
 pub mod plot;

@@ -20,8 +20,11 @@ pub const COLORS: [RGBColor; 6] = [
 
 /// One line of a chart.
 pub struct Series<'a> {
+    /// Legend text (escaped when drawn).
     pub label: String,
+    /// (x, y) points in the axes' units, drawn in order; non-finite ones are skipped.
     pub points: Vec<(f64, f64)>,
+    /// Line colour.
     pub color: &'a RGBColor,
 }
 
@@ -229,10 +232,15 @@ pub fn operating_points(
 /// One joint's candidates for [`mass_margin`]: name, colour, passing (mass kg, margin) points,
 /// rejected ones, and the Pareto front (drawn as a line, sorted by mass).
 pub struct CandidateGroup {
+    /// The joint's name, in the legend.
     pub name: String,
+    /// The group's colour.
     pub color: RGBColor,
+    /// Candidates passing every check: (motor + gearbox mass kg, smallest margin).
     pub passing: Vec<(f64, f64)>,
+    /// Rejected candidates: (mass kg, smallest margin).
     pub rejected: Vec<(f64, f64)>,
+    /// The Pareto front's (mass kg, margin) points, sorted by mass.
     pub pareto: Vec<(f64, f64)>,
 }
 
@@ -346,7 +354,9 @@ pub fn histogram(title: &str, quantiles: &[f64; 21], marks: &[(&str, f64)]) -> S
 
 /// One cell of a [`margin_grid`]: the smallest margin and the check it belongs to.
 pub struct MarginCell {
+    /// The smallest margin (fraction; < 0: a check fails), which sets the fill.
     pub margin: f64,
+    /// Name of the check with that margin.
     pub binding_check: String,
 }
 
