@@ -13,10 +13,13 @@ use std::time::Instant;
 
 /// One evaluated study: the inputs and everything the panels show.
 pub struct Evaluated {
+    /// The inputs as typed.
     pub form: StudyForm,
+    /// The drivetrain design (`design::design_from_file`, as `exoforge design`).
     pub design: DesignRun,
-    /// With the exoskeleton (its actuators as in the exoskeleton file), and the person alone.
+    /// Torques with the exoskeleton (its actuators as in the exoskeleton file).
     pub torques: TorqueResult,
+    /// The person alone, without the exoskeleton.
     pub torques_bare: TorqueResult,
     /// Wall time of the whole recompute on the server (ms).
     pub recompute_ms: f64,

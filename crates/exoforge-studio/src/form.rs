@@ -17,8 +17,11 @@ pub struct StudyForm {
     /// `trial`: the motion's own subject (Winter's: 56.7 kg, segments from the markers);
     /// `table`: sex, stature and mass through the body-segment table.
     pub person: String,
+    /// `male` or `female` (with `table`).
     pub sex: String,
+    /// Stature (m), with `table`.
     pub stature_m: String,
+    /// Body mass (kg), with `table`.
     pub mass_kg: String,
     /// `de-leva` or `dempster`.
     pub bsp: String,
@@ -32,11 +35,17 @@ pub struct StudyForm {
     pub exoskeleton: String,
     /// The uploaded exoskeleton TOML's name and text.
     pub exoskeleton_name: String,
+    /// The uploaded exoskeleton TOML's text.
     pub exoskeleton_toml: String,
+    /// Share of the joint torque the drives supply (0–1), for every actuated joint.
     pub assistance_fraction: String,
+    /// Factor on the joint torques, for every actuated joint.
     pub safety_factor: String,
+    /// Supply voltage (V).
     pub supply_voltage_v: String,
+    /// Motor driver's current limit (A).
     pub driver_current_limit_a: String,
+    /// Required gear L10 life (h).
     pub required_life_l10_h: String,
     /// `mass`, `price` or `margin`.
     pub rank_by: String,
@@ -45,7 +54,9 @@ pub struct StudyForm {
 /// A bad input: the field it belongs to (a form field's name) and the message.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FieldError {
+    /// The form field's name (`mass_kg`, …), or `study` when no field is named.
     pub field: &'static str,
+    /// The library's or the parser's message.
     pub message: String,
 }
 

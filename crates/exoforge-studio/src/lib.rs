@@ -11,6 +11,7 @@
 //! changes nothing.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 mod catalog_panel;
 mod compute;
