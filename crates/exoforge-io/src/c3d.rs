@@ -154,7 +154,7 @@ pub enum C3dError {
 pub struct C3dPoint {
     /// POINT:LABELS entry (`POINTk`, 1-based, where empty).
     pub label: String,
-    /// (X, Y, Z) per frame, in the C3D lab frame.
+    /// (X, Y, Z) per frame as stored: lab coordinates of a marker, or a model output's angles.
     pub values: Vec<[f64; 3]>,
     /// `false` where the residual is negative (no data).
     pub valid: Vec<bool>,

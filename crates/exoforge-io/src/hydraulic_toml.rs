@@ -41,7 +41,8 @@ pub struct GeometryFile {
     pub layout: Option<LayoutFile>,
     /// Joint ranges of motion (deg) for the full-range stroke, e.g. knee = [0, 120].
     pub range_of_motion_deg: Option<std::collections::BTreeMap<String, [f64; 2]>>,
-    /// `[[cylinder]]` entries; joints without one get the layout's cylinder.
+    /// `[[cylinder]]` entries; a joint with neither a cylinder nor a rotary entry gets the
+    /// layout's cylinder.
     #[serde(default)]
     pub cylinder: Vec<CylinderFile>,
     /// `[[rotary]]` entries: joints driven by a rotary vane motor instead of a cylinder.
