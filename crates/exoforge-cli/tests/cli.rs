@@ -782,3 +782,16 @@ fn range_errors_in_files_name_the_file() {
         );
     }
 }
+
+/// A design file that is a device is refused by name (it used to be read until memory ran out):
+/// exit 2, the path and what to give instead.
+#[test]
+fn a_device_as_the_design_file_is_refused_by_name() {
+    let o = exoforge(&["design", "--config", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("/dev/zero") && e.contains("not a regular file"),
+        "{e}"
+    );
+}

@@ -1127,7 +1127,7 @@ impl C3dTrial {
     /// Time of each frame (s from the start of the capture).
     pub fn time_s(&self) -> Vec<f64> {
         (0..self.frames)
-            .map(|k| (self.first_frame - 1 + k) as f64 / self.frame_rate_hz)
+            .map(|k| (self.first_frame + k).saturating_sub(1) as f64 / self.frame_rate_hz)
             .collect()
     }
 

@@ -191,8 +191,8 @@ pub struct DesignFileError(pub String);
 impl DesignFile {
     /// Reads and parses the file at `path`; the error names the path.
     pub fn read(path: &Path) -> Result<Self, DesignFileError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| DesignFileError(format!("{}: cannot read: {e}", path.display())))?;
+        // The one reader of input files: regular files only, size-limited, UTF-8 checked.
+        let text = crate::input::read_text(path).map_err(|e| DesignFileError(e.to_string()))?;
         Self::parse(&path.display().to_string(), &text)
     }
 

@@ -1,8 +1,8 @@
-//! The exoskeleton description file (TOML), every unit in the key name. Example
-//! (`data/examples/exo_lower_limb.toml`):
+//! The exoskeleton description file (TOML), every unit in the key name. Example (the shape of
+//! `data/examples/exo_lower_limb.toml`, shortened):
 //!
 //! ```toml
-//! name = "hip-knee exoskeleton"
+//! name = "hip-knee-ankle exoskeleton"
 //!
 //! [frame.thigh]            # one table per segment: pelvis, thigh, shank, foot (leg) or
 //! mass_kg = 1.2            # trunk, upper_arm, forearm, hand (arm)
@@ -18,8 +18,11 @@
 //! rotor_inertia_kgm2 = 3.06e-4   # with gear_ratio: armature = J_rotor · N²
 //! gear_ratio = 160
 //! # or: reflected_inertia_kgm2 = 7.8
+//!
+//! [actuator.ankle]
+//! # … mass, mount, offsets and inertia as above, and the drive's role:
 //! assistance_fraction = 0.3      # the share of the joint torque it supplies (default 1;
-//!                                # the design's [joints.knee] overrides it)
+//!                                # the design's [joints.ankle] overrides it)
 //! backdriven_in_swing = false    # a cable/strap that goes slack in swing, a clutch (default
 //!                                # true: rigid, the transparency limit applies)
 //!

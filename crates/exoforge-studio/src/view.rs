@@ -251,13 +251,18 @@ pub fn study_panel(f: &StudyForm, error: Option<(&str, &str)>) -> String {
         assist = field(
             "assistance_fraction",
             "assistance (0–1)",
-            input("assistance_fraction", &f.assistance_fraction, "1", error),
+            input(
+                "assistance_fraction",
+                &f.assistance_fraction,
+                "per drive (file)",
+                error
+            ),
             error
         ),
         sf = field(
             "safety_factor",
             "safety factor (–)",
-            input("safety_factor", &f.safety_factor, "1.5", error),
+            input("safety_factor", &f.safety_factor, "1", error),
             error
         ),
         volt = field(
