@@ -7,7 +7,9 @@ use super::checks::{
 use super::profile::{JointProfile, Requirements};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::cmp::Ordering;
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
+use std::ops::ControlFlow;
 
 /// Ranking of the passing candidates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -215,11 +217,27 @@ pub fn select_joint(
 /// The order in which [`SearchOrder::best`] visits the combinations: ascending in the ranking's
 /// leading key (mass; or price, then mass), which is known before any check runs. It depends on
 /// the catalog and settings only, so the mass loop builds it once for all joints and passes.
+/// Ranked by mass, nothing is sorted but the gearboxes: a combination's mass m_motor + m_gear +
+/// m_housing rises with the gearbox's for a given motor, so every motor's combinations taken in
+/// gearbox-mass order are merged across motors (a heap of one entry per motor) — as many steps
+/// as the search visits. Ranked by price (a sum only within one currency) every combination is
+/// sorted.
 #[derive(Clone, Debug)]
 pub struct SearchOrder {
     rank_by: RankBy,
-    /// (key, motor index, gearbox index), sorted.
-    order: Vec<((f64, f64), usize, Option<usize>)>,
+    /// Gearbox indices by mass, unknown masses last (ranked by mass).
+    gearboxes_by_mass: Vec<usize>,
+    /// (key, motor index, gearbox index), sorted (ranked by price).
+    sorted: Vec<(SearchKey, usize, Option<usize>)>,
+}
+
+/// A combination's place in the search: the ranking's leading keys as [`total_order`] integers
+/// (an unknown value last).
+type SearchKey = (i64, i64);
+
+/// The mass key of `m` through `g` (or alone).
+fn mass_key(m: &MotorSpec, g: Option<&GearboxSpec>, s: &Settings) -> i64 {
+    total_order(combination_mass_kg(m, g, s).unwrap_or(f64::INFINITY))
 }
 
 impl SearchOrder {
@@ -229,31 +247,80 @@ impl SearchOrder {
         s: &Settings,
         rank_by: RankBy,
     ) -> Self {
-        let inf = f64::INFINITY;
-        let key = |m: &MotorSpec, g: Option<&GearboxSpec>| {
-            let mass = combination_mass_kg(m, g, s).unwrap_or(inf);
-            match rank_by {
-                RankBy::Price => (combination_price(m, g).unwrap_or(inf), mass),
-                _ => (mass, 0.0),
+        let (mut gearboxes_by_mass, mut sorted) = (Vec::new(), Vec::new());
+        match rank_by {
+            RankBy::Mass => {
+                gearboxes_by_mass = (0..gearboxes.len()).collect();
+                gearboxes_by_mass
+                    .sort_by_key(|&k| total_order(gearboxes[k].mass_kg.unwrap_or(f64::INFINITY)));
             }
-        };
-        let mut order = Vec::new();
-        if rank_by != RankBy::Margin {
-            for (i, m) in motors.iter().enumerate() {
-                if m.needs_gearbox {
-                    for (k, g) in gearboxes.iter().enumerate() {
-                        order.push((key(m, Some(g)), i, Some(k)));
+            RankBy::Price => {
+                let key = |m: &MotorSpec, g: Option<&GearboxSpec>| {
+                    let price = combination_price(m, g).unwrap_or(f64::INFINITY);
+                    (total_order(price), mass_key(m, g, s))
+                };
+                for (i, m) in motors.iter().enumerate() {
+                    if m.needs_gearbox {
+                        for (k, g) in gearboxes.iter().enumerate() {
+                            sorted.push((key(m, Some(g)), i, Some(k)));
+                        }
+                    } else {
+                        sorted.push((key(m, None), i, None));
                     }
-                } else {
-                    order.push((key(m, None), i, None));
+                }
+                // Distinct keys (the indices end them): the unstable sort is deterministic.
+                sorted.sort_unstable_by_key(|&(key, i, k)| (key, i, k.map_or(0, |k| k + 1)));
+            }
+            RankBy::Margin => {}
+        }
+        SearchOrder {
+            rank_by,
+            gearboxes_by_mass,
+            sorted,
+        }
+    }
+
+    /// Calls `visit(key, motor, gearbox)` for every combination in ascending key order until it
+    /// breaks.
+    fn visit(
+        &self,
+        motors: &[MotorSpec],
+        gearboxes: &[GearboxSpec],
+        s: &Settings,
+        mut visit: impl FnMut(SearchKey, usize, Option<usize>) -> ControlFlow<()>,
+    ) {
+        if self.rank_by == RankBy::Price {
+            for &(key, i, k) in &self.sorted {
+                if visit(key, i, k).is_break() {
+                    return;
                 }
             }
-            // Distinct keys (the indices end them): the unstable sort is deterministic.
-            order.sort_unstable_by_key(|&((a, b), i, k)| {
-                (total_order(a), total_order(b), i, k.map_or(0, |k| k + 1))
-            });
+            return;
         }
-        SearchOrder { rank_by, order }
+        // Each motor's next combination: (key, motor, position in gearboxes_by_mass; the motor
+        // alone for one with an integrated gear).
+        let gearbox_at =
+            |m: &MotorSpec, at: usize| m.needs_gearbox.then(|| self.gearboxes_by_mass[at]);
+        let entry = |i: usize, at: usize| {
+            let m = &motors[i];
+            let k = gearbox_at(m, at);
+            Reverse((mass_key(m, k.map(|k| &gearboxes[k]), s), i, at))
+        };
+        let mut heap: BinaryHeap<_> = motors
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| !m.needs_gearbox || !self.gearboxes_by_mass.is_empty())
+            .map(|(i, _)| entry(i, 0))
+            .collect();
+        while let Some(Reverse((key, i, at))) = heap.pop() {
+            let m = &motors[i];
+            if visit((key, 0), i, gearbox_at(m, at)).is_break() {
+                return;
+            }
+            if m.needs_gearbox && at + 1 < self.gearboxes_by_mass.len() {
+                heap.push(entry(i, at + 1));
+            }
+        }
     }
 
     /// The best passing combination only — exactly [`select_joint`]'s `best()` — without
@@ -274,26 +341,23 @@ impl SearchOrder {
         }
         let req = p.requirements();
         let prepared = PreparedJoint::new(p, &req, gearboxes, s);
-        let mut best: Option<(Candidate, (f64, f64))> = None;
-        for &(k, i, g) in &self.order {
-            if let Some((_, bk)) = best {
-                if k.0 > bk.0 || (k.0 == bk.0 && k.1 > bk.1) {
-                    break;
-                }
+        let mut best: Option<(Candidate, SearchKey)> = None;
+        self.visit(motors, gearboxes, s, |key, i, g| {
+            if best.is_some_and(|(_, bk)| key > bk) {
+                return ControlFlow::Break(());
             }
             // Only a passing combination can be the best: the others are told apart cheaply.
-            if !prepared.passes(&motors[i], g) {
-                continue;
-            }
-            let c = prepared.candidate(i, &motors[i], g);
-            if c.passed
-                && best
+            if prepared.passes(&motors[i], g) {
+                let c = prepared.candidate(i, &motors[i], g);
+                if best
                     .as_ref()
                     .is_none_or(|(b, _)| compare(&c, b, self.rank_by) == Ordering::Less)
-            {
-                best = Some((c, k));
+                {
+                    best = Some((c, key));
+                }
             }
-        }
+            ControlFlow::Continue(())
+        });
         best.map(|(c, _)| c)
     }
 }
