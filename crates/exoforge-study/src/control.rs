@@ -60,6 +60,7 @@ pub fn rms_joint_torque(run: &ExperimentRun) -> Vec<f64> {
 /// A scenario's experiments, run.
 #[derive(Clone, Debug)]
 pub struct ControlRun {
+    /// The scenario the runs come from (simulator, experiments, checks).
     pub scenario: Scenario,
     /// The experiments run, every sample recorded (the metrics need them).
     pub runs: Vec<ExperimentRun>,
@@ -146,6 +147,7 @@ pub fn simulate_scenario(
 /// A scenario's torque-loop bandwidth identification (`control bandwidth`).
 #[derive(Clone, Debug)]
 pub struct BandwidthRun {
+    /// The scenario the experiment comes from.
     pub scenario: Scenario,
     /// The actuated joint identified (index into the simulator's joints).
     pub joint: usize,
@@ -221,15 +223,19 @@ pub fn bandwidth(
 /// bandwidths the fitted plant gives with the file's own PRBS.
 #[derive(Debug)]
 pub struct PlantFit {
+    /// The scenario's `name`.
     pub scenario_name: String,
     /// The `[actuator.X]` fitted (the `[bandwidth]` joint's).
     pub actuator: String,
+    /// The `[fit] targets`: PRBS amplitude (N·m), measured −3 dB and −90° bandwidths (Hz).
     pub targets: Vec<BandwidthTarget>,
     /// Where the targets come from (the file's `[fit] source`, may be empty).
     pub targets_source: String,
+    /// The fitted plant parameters, their cost, the experiments spent and the bandwidths they give.
     pub result: FitResult,
-    /// The search's PRBS (shorter) and the verification's (the file's).
+    /// The search's PRBS: order `prbs_order`, 2 periods (1 transient), else the file's settings.
     pub search: PrbsSettings,
+    /// The verification's PRBS: the file's `[bandwidth]` settings.
     pub verification: PrbsSettings,
     /// With the fitted parameters, one per target, the file's PRBS.
     pub verified: Vec<BandwidthResult>,

@@ -29,7 +29,9 @@ pub enum ExoSpec {
 /// An exoskeleton and where it came from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NamedExoskeleton {
+    /// The exoskeleton, validated.
     pub exoskeleton: Exoskeleton,
+    /// Where it came from: the example's name, the file path, or the name given with it.
     pub source: String,
 }
 

@@ -25,6 +25,7 @@ pub const LEG_LENGTH_FRACTION_OF_STATURE: f64 = 0.245 + 0.246;
 /// The reaction estimated for one body over the whole motion.
 #[derive(Clone, Debug)]
 pub struct EstimatedGround {
+    /// The estimate: the motion as analysed, each foot's reaction per sample, the gait events.
     pub estimate: GroundEstimate,
     /// Mass of the body the estimate carries (kg): the reaction's supported mass.
     pub body_mass_kg: f64,

@@ -24,10 +24,15 @@ pub enum Quantity {
 /// Per-state results with their column names (units in the names).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UrdfDynamics {
+    /// The model's name (from the URDF).
     pub model: String,
+    /// The model's joint names, in its order (the order of `tau_` and `H` indices).
     pub joints: Vec<String>,
+    /// One name per value of a row: `tau_<joint>_Nm`/`_N`, or `H[<i>,<j>]_kgm2`/`_kgm`/`_kg`, row-major.
     pub columns: Vec<String>,
+    /// One row per state of the CSV, in `columns`' order (SI units).
     pub rows: Vec<Vec<f64>>,
+    /// The URDF loader's warnings.
     pub warnings: Vec<String>,
 }
 

@@ -26,11 +26,15 @@ pub struct PaperPick {
 /// The paper's design beside a dynamic run.
 #[derive(Clone, Debug)]
 pub struct PaperDesign {
+    /// Gear ratio N of the check nominal torque × N ≥ peak + SD (`[paper] gear_ratio`; the paper: 160).
     pub ratio: f64,
     /// The exoskeleton without actuators (kg, one side).
     pub frame_kg: f64,
+    /// One per design joint, in the run's joint order.
     pub picks: Vec<PaperPick>,
+    /// Passes of steps A → B made (at most 10).
     pub iterations: usize,
+    /// Whether the motor choice repeated (the last pass chose as the one before it).
     pub stable: bool,
     /// Index of the gearbox standing in for the paper's CSD-20-160 (CSG-20-160, else the
     /// lightest of that ratio).

@@ -9,9 +9,13 @@ use exoforge_core::sizing::{
 /// The catalog's motors and gearboxes with their sizing specs (same order).
 #[derive(Clone, Debug)]
 pub struct Parts {
+    /// The catalog's motors the policy admits.
     pub motors: Vec<Motor>,
+    /// The catalog's gearboxes the policy admits.
     pub gearboxes: Vec<Gearbox>,
+    /// The sizing spec of each motor ([`motor_spec`]), same index as `motors`.
     pub motor_specs: Vec<MotorSpec>,
+    /// The sizing spec of each gearbox, same index as `gearboxes`.
     pub gearbox_specs: Vec<GearboxSpec>,
     /// Where the parts came from (the catalog's path).
     pub source: String,
