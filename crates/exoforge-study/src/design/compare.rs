@@ -11,20 +11,31 @@ use serde::Serialize;
 /// One joint of a compared design.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ComparedJoint {
+    /// The joint's name.
     pub joint: String,
-    /// The given design's figures at this joint.
+    /// The given design at this joint: passes every check (none fails or lacks data).
     pub passed: bool,
+    /// Its total mass by the evaluation's rule, motor + gearbox + housing (kg), if known.
     pub mass_kg: Option<f64>,
+    /// Motor + gearbox price where both are known (in one currency).
     pub price: Option<f64>,
+    /// Smallest margin (share of the limit left) of the checks that ran (+∞ if none).
     pub min_margin: f64,
+    /// Name of the check with that smallest margin.
     pub limiting_check: Option<&'static str>,
+    /// The checks that fail or lack data, with their figures.
     pub failing: Vec<FailingCheck>,
+    /// Every check, in `CheckId::ALL` order.
     pub checks: Vec<Check>,
+    /// Peak joint torque of the demand on the model with this design's mass (N·m).
     pub peak_torque_nm: f64,
+    /// RMS joint torque of that demand, time-weighted (N·m).
     pub rms_torque_nm: f64,
     /// The run's chosen design at this joint, for the side by side.
     pub chosen: Option<String>,
+    /// The chosen design's mass (kg), if known.
     pub chosen_mass_kg: Option<f64>,
+    /// The chosen design's smallest margin.
     pub chosen_min_margin: Option<f64>,
 }
 
@@ -33,6 +44,7 @@ pub struct ComparedJoint {
 pub struct Comparison {
     /// `MOTOR + GEARBOX` (or `MOTOR` for an integrated actuator) as found in the catalog.
     pub design: String,
+    /// One per sized joint, in the model's joint order.
     pub joints: Vec<ComparedJoint>,
     /// Derived (not sourced) figures of its parts, each with its rule.
     pub derived_figures: Vec<String>,

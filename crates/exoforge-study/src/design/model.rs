@@ -8,44 +8,61 @@ use exoforge_core::gait::phases::{Coordinate, DynamicsMode, LegDynamics, LegStat
 use exoforge_core::sizing::JointProfile;
 use exoforge_io::design_toml::{DesignFile, JointFile, DEFAULT_ASSISTANCE, DEFAULT_SAFETY_FACTOR};
 
-/// Default holding posture: quiet standing with slightly flexed hip and knee, on both feet.
+/// Default holding posture, hip flexion, knee flexion, ankle dorsiflexion (°): quiet standing
+/// with slightly flexed hip and knee, on both feet.
 pub const DEFAULT_HOLD_DEG: [f64; 3] = [5.0, 5.0, 0.0];
+/// Default share of the load above the hip the holding leg carries: 0.5, standing on both feet.
 pub const DEFAULT_HOLD_SUPPORT_SHARE: f64 = 0.5;
 
 /// A joint the design sizes an actuator for.
 #[derive(Clone, Debug)]
 pub struct DesignJoint {
+    /// The joint's name (`hip`, `knee` or `ankle`).
     pub name: String,
     /// 0 hip, 1 knee, 2 ankle.
     pub index: usize,
+    /// Share of the joint torque the drive supplies (0–1): the design's `[joints.X]`, else the
+    /// drive's role in the exoskeleton file, else 1.
     pub assistance_fraction: f64,
+    /// Factor on the torque demand, τ × assistance × factor (1–10; default [`DEFAULT_SAFETY_FACTOR`]).
     pub safety_factor: f64,
     /// Whether the wearer back-drives the drive in swing (the exoskeleton file's role): the
     /// reflected-inertia limit applies only then.
     pub backdriven_in_swing: bool,
-    /// Where its actuator sits (from the exoskeleton file), and the housing's inertia per kg of
-    /// actuator.
+    /// Which segment of the joint carries its actuator's housing (from the exoskeleton file).
     pub mount: Mount,
+    /// The housing's centre of mass from the joint centre along the mount segment's axis (m).
     pub along_m: f64,
+    /// The housing's centre of mass from the joint centre normal to the mount segment's axis (m).
     pub normal_m: f64,
+    /// The housing's moment of inertia about its centre of mass per kg of actuator (kg·m²/kg).
     pub inertia_per_kg_m2: f64,
 }
 
 /// The prepared study with the design's joints and holding posture.
 #[derive(Clone, Debug)]
 pub struct DesignModel {
+    /// The prepared study: person, motion and stride, with the exoskeleton.
     pub prepared: Prepared,
+    /// The exoskeleton as read; [`DesignModel::exo_with`] replaces its design joints' actuators.
     pub exo: Exoskeleton,
+    /// Where the exoskeleton came from (the file path or the example's name).
     pub exo_name: String,
+    /// The design joints, proximal to distal.
     pub joints: Vec<DesignJoint>,
+    /// The holding posture: the `[hold]` angles (default [`DEFAULT_HOLD_DEG`]), at rest.
     pub hold_state: LegState,
+    /// Share of the load above the hip carried at the holding posture (0–1).
     pub hold_share: f64,
+    /// The prepared study's notes and the holding posture's, for the summary.
     pub notes: Vec<String>,
 }
 
 /// Joint torques per stride sample (hip, knee, ankle) and at the holding posture.
 pub struct Torques {
+    /// Joint torques (N·m) at each stride sample, `[hip, knee, ankle]`.
     pub per_sample: Vec<[f64; 3]>,
+    /// Static joint torques (N·m) at the holding posture, `[hip, knee, ankle]`.
     pub hold: [f64; 3],
 }
 

@@ -26,7 +26,7 @@ pub struct PaperPick {
 /// The paper's design beside a dynamic run.
 #[derive(Clone, Debug)]
 pub struct PaperDesign {
-    /// Gear ratio N of the check nominal torque × N ≥ peak + SD (`[paper] gear_ratio`; the paper: 160).
+    /// Gear ratio N of the check nominal torque × N ≥ peak + SD (the paper: 160).
     pub ratio: f64,
     /// The exoskeleton without actuators (kg, one side).
     pub frame_kg: f64,
