@@ -135,11 +135,15 @@ pub fn catalog_from_file(
 /// How a design run ranks and reports.
 #[derive(Clone, Copy, Debug)]
 pub struct DesignOptions {
+    /// How passing candidates are ranked (`[selection] rank_by`; default lightest first).
     pub rank_by: RankBy,
     /// Battery and regeneration figures of the practitioner's summary.
     pub energy: summary::EnergyOptions,
+    /// Candidates listed per joint (1–1000; default [`DEFAULT_TOP_K`]).
     pub top_k: usize,
+    /// Most mass-feedback iterations (`[selection] max_iterations`, 1–100; default 10).
     pub max_iterations: usize,
+    /// The continuous gear-ratio scan (`[ratio_study]`; default N = 1 to 400, 120 points).
     pub ratio_study: RatioStudyOptions,
 }
 
@@ -190,18 +194,25 @@ impl DesignOptions {
 
 /// Everything a design run produced.
 pub struct DesignRun {
+    /// The design joints, holding posture and exoskeleton on the prepared study.
     pub model: DesignModel,
+    /// The catalog's parts the design chose from.
     pub parts: Parts,
+    /// The drive-wide settings of the checks (supply voltage, driver current limit, …).
     pub settings: Settings,
+    /// The mass-feedback loop: its iterations, final design per joint and whether it verified.
     pub outcome: LoopOutcome,
-    /// Demand with no exoskeleton, with the exoskeleton but no actuators (iteration 0), and with
-    /// the final design on the model.
+    /// Demand per design joint with no exoskeleton.
     pub bare: Vec<JointProfile>,
+    /// Demand with the exoskeleton but no actuators at the design joints (iteration 0).
     pub without_actuators: Vec<JointProfile>,
+    /// Demand with the final design on the model (iteration `outcome.verified_in`).
     pub with_design: Vec<JointProfile>,
     /// Per joint, per motor that needs a gearbox.
     pub ratio_studies: Vec<Vec<RatioStudy>>,
+    /// The options the run was made with.
     pub options: DesignOptions,
+    /// Wall-clock time of the run (s).
     pub elapsed_s: f64,
 }
 
@@ -252,11 +263,13 @@ impl DesignRun {
 /// A chosen motor's operating points for plots.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OperatingPoints {
+    /// The chosen design's name, `MOTOR + GEARBOX` or `MOTOR`.
     pub candidate: String,
     /// (ω_m rad/s, τ_m N·m) per sample.
     pub points: Vec<(f64, f64)>,
     /// (stall torque N·m, no-load speed rad/s) at the supply voltage.
     pub envelope: Option<(f64, f64)>,
+    /// The motor's continuous torque (N·m), if the catalog gives it.
     pub continuous_torque_nm: Option<f64>,
 }
 
