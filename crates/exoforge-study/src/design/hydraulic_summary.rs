@@ -20,6 +20,7 @@ use serde::Serialize;
 /// One joint's actuator and its energy per stride (one leg).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HydraulicJointSummary {
+    /// The joint's name.
     pub joint: String,
     /// "cylinder" or "rotary".
     pub kind: &'static str,
@@ -31,7 +32,9 @@ pub struct HydraulicJointSummary {
     pub supply_energy_j: f64,
     /// ∮ p_req Q dt (J): what a load-following supply would draw.
     pub load_energy_j: f64,
+    /// ∮ Q dt / stride duration (m³/s).
     pub mean_flow_m3ps: f64,
+    /// Peak flow of the actuator (m³/s).
     pub peak_flow_m3ps: f64,
     /// The other technology at this joint (a rotary vane motor for a cylinder), if evaluated.
     pub alternative: Option<HydraulicAlternative>,
@@ -40,10 +43,13 @@ pub struct HydraulicJointSummary {
 /// Another actuator for the same joint and demand, checked the same way.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HydraulicAlternative {
+    /// "cylinder" or "rotary".
     pub kind: &'static str,
+    /// The size and where it came from, as in [`HydraulicJointSummary::size`].
     pub size: String,
     /// The catalog part's sourced mass (kg), if it is one.
     pub mass_kg: Option<f64>,
+    /// Whether it fails no check.
     pub passes: bool,
     /// The checks it fails, as sentences.
     pub failing: Vec<String>,
@@ -54,34 +60,48 @@ pub struct HydraulicAlternative {
 /// The hydraulic practitioner's summary.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HydraulicSummary {
+    /// One per hydraulic joint of the leg.
     pub joints: Vec<HydraulicJointSummary>,
+    /// Supply pressure p_s (Pa).
     pub supply_pa: f64,
+    /// The stride's duration (s).
     pub stride_duration_s: f64,
+    /// 3600 s / stride duration.
     pub strides_per_hour: f64,
-    /// Both legs (the other one half a stride later).
+    /// Mean flow of both legs, the other one half a stride later (m³/s).
     pub mean_flow_m3ps: f64,
+    /// Peak flow of both legs (m³/s).
     pub peak_flow_m3ps: f64,
     /// Swing of ∫(Q − Q̄) dt over the stride (m³): the accumulator volume that lets a pump
     /// deliver the mean flow only.
     pub accumulator_volume_m3: f64,
-    /// p_s Q̄ and p_s Q_peak (W): the pump's hydraulic power with and without the accumulator.
+    /// p_s Q̄ (W): the pump's hydraulic power with the accumulator.
     pub pump_power_mean_w: f64,
+    /// p_s Q_peak (W): the pump's hydraulic power without it.
     pub pump_power_peak_w: f64,
-    /// Both legs, per stride (J).
+    /// p_s ∮ΣQ dt, both legs, per stride (J): drawn from the constant-pressure supply.
     pub supply_energy_per_stride_j: f64,
+    /// ∮Σ p_req Q dt, both legs, per stride (J): what a load-following supply would draw.
     pub load_energy_per_stride_j: f64,
+    /// ∮ τ q̇⁺ dt of the demand, both legs, per stride (J).
     pub positive_work_per_stride_j: f64,
+    /// The walking time and battery energy density the battery figures use.
     pub options: EnergyOptions,
     /// E_supply for the walking time (Wh) and its cells: lower bounds (pump and motor losses
     /// excluded).
     pub battery_energy_wh: f64,
+    /// Cell mass of that battery at `options.energy_density_wh_per_kg` (kg).
     pub battery_cell_mass_kg: f64,
+    /// Where the energy density comes from.
     pub energy_density_source: &'static str,
     /// What is known of the worn mass (both legs): frames and payload; the actuators' masses
     /// are not (see `notes`).
     pub mass_budget: Vec<MassItem>,
+    /// Sum of `mass_budget` (kg).
     pub known_worn_mass_kg: f64,
+    /// The exoskeleton's payload, both legs (kg; 0 without one).
     pub payload_kg: f64,
+    /// The energy, battery and mass assumptions, in words.
     pub notes: Vec<String>,
 }
 
