@@ -25,7 +25,9 @@ pub const DEFAULT_WALKING_TIME_H: f64 = 1.0;
 /// The battery and regeneration figures of the summary.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct EnergyOptions {
+    /// Walking time the battery is sized for (h; default [`DEFAULT_WALKING_TIME_H`]).
     pub walking_time_h: f64,
+    /// Cell-level battery energy density (Wh/kg; default [`DEFAULT_ENERGY_DENSITY_WH_PER_KG`]).
     pub energy_density_wh_per_kg: f64,
     /// Fraction of generated electrical energy returned to the battery (0–1).
     pub regeneration_efficiency: f64,
@@ -89,10 +91,15 @@ impl EnergyOptions {
 /// One failing (or unjudged) check of a candidate, with its figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FailingCheck {
+    /// The check's name.
     pub check: &'static str,
+    /// The candidate's figure, in `unit`; `None` when data is missing.
     pub value: Option<f64>,
+    /// The limit it is held to, in `unit`.
     pub limit: Option<f64>,
+    /// The share of the limit left (< 0: fails).
     pub margin: Option<f64>,
+    /// Unit of `value` and `limit`.
     pub unit: &'static str,
     /// "fail" or "missing data".
     pub status: &'static str,
@@ -103,46 +110,63 @@ pub struct FailingCheck {
 pub struct Alternative {
     /// "lighter", "other technology" or "closest" (nothing passes).
     pub role: &'static str,
+    /// `MOTOR + GEARBOX` or `MOTOR` (integrated gear).
     pub candidate: String,
+    /// The motor's kind + the gearbox's, or the motor's kind "(integrated gear)".
     pub technology: String,
+    /// The candidate's mass, motor + gearbox + housing (kg), if known.
     pub mass_kg: Option<f64>,
     /// Its mass less the chosen one's (kg).
     pub mass_difference_kg: Option<f64>,
+    /// Whether it passes every check against the final demand.
     pub passed: bool,
+    /// Its smallest margin of the checks that ran.
     pub min_margin: f64,
+    /// The checks it fails or cannot judge.
     pub failing: Vec<FailingCheck>,
 }
 
 /// What a joint's design is made of.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointSummary {
+    /// The joint's name.
     pub joint: String,
     /// The chosen `MOTOR + GEARBOX`, `None` when nothing passes.
     pub chosen: Option<String>,
+    /// The chosen drive's technology (motor kind + gearbox kind).
     pub technology: Option<String>,
     /// Each chosen part with its source (and the derived figures' rules).
     pub sources: Vec<String>,
     /// The chosen drive passes every check against the demand with itself on the model.
     pub verified: bool,
+    /// The chosen drive's mass, motor + gearbox + housing (kg), if known.
     pub drive_mass_kg: Option<f64>,
+    /// Motor + gearbox price where both are known (in one currency).
     pub price: Option<f64>,
+    /// The motor's price currency, else the gearbox's.
     pub currency: Option<String>,
-    /// The joint's mechanical work per stride at the joint (J), positive and negative.
+    /// ∫ max(τ·q̇, 0) dt at the joint per stride (J).
     pub joint_positive_work_j: f64,
+    /// ∫ min(τ·q̇, 0) dt at the joint per stride (J, ≤ 0).
     pub joint_negative_work_j: f64,
     /// The drive's energy per stride; `None` without a chosen drive.
     pub energy: Option<CycleEnergy>,
     /// The energy leaves out copper losses (the catalog lacks k_t or R): a lower bound.
     pub energy_is_lower_bound: bool,
+    /// Why the energy is a lower bound or missing, in words.
     pub energy_note: Option<String>,
+    /// A lighter candidate and the best of another technology, or the closest when nothing passes.
     pub alternatives: Vec<Alternative>,
 }
 
 /// One line of the worn mass budget (both legs).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MassItem {
+    /// What it is (`frame: thigh`, `drive: knee`, `payload (battery, electronics)`).
     pub item: String,
+    /// Both legs' mass of it (kg).
     pub mass_kg: f64,
+    /// Where the mass comes from (the exoskeleton file, or the chosen part).
     pub basis: String,
 }
 
@@ -170,28 +194,38 @@ pub(crate) fn payload_item(exo: &Exoskeleton) -> Option<MassItem> {
 /// The practitioner's summary.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PractitionerSummary {
+    /// One per design joint.
     pub joints: Vec<JointSummary>,
+    /// The walking time, energy density and regeneration the energy figures use.
     pub options: EnergyOptions,
+    /// The stride's duration (s).
     pub stride_duration_s: f64,
+    /// 3600 s / stride duration.
     pub strides_per_hour: f64,
     /// Both legs, every sized drive (J); `None` when a joint has no drive.
     pub energy_per_stride_j: Option<f64>,
     /// A drive's copper losses are unknown: the energy and battery figures are lower bounds.
     pub energy_is_lower_bound: bool,
+    /// Energy per stride / stride duration (W).
     pub mean_electrical_power_w: Option<f64>,
+    /// The energy for the walking time at the trial's cadence (Wh).
     pub battery_energy_wh: Option<f64>,
     /// Cells for the walking time at [`EnergyOptions::energy_density_wh_per_kg`].
     pub battery_cell_mass_kg: Option<f64>,
+    /// Where the energy density comes from.
     pub energy_density_source: &'static str,
     /// The worn exoskeleton as the dynamics carried it (both legs): its items sum to
     /// `worn_mass_kg`.
     pub mass_budget: Vec<MassItem>,
+    /// Twice the one-side exoskeleton with the chosen drives (kg).
     pub worn_mass_kg: f64,
     /// The file's payload (both legs), which should hold the battery cells.
     pub payload_kg: f64,
     /// Both legs' drives, where every price is known in one currency.
     pub drives_cost: Option<f64>,
+    /// The first joint's price currency, the one of `drives_cost`.
     pub currency: Option<String>,
+    /// The energy, battery and cost assumptions, in words.
     pub notes: Vec<String>,
 }
 
