@@ -28,27 +28,40 @@ pub const DURATION_RATIOS: [f64; 2] = [0.8, 1.25];
 /// One joint of one variant.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SensitivityRow {
+    /// The variant's name (`P50 stature and mass`, `P5 stature, P95 mass`, `P50, stride × 0.8`, …).
     pub variant: String,
+    /// The wearer's stature (m).
     pub stature_m: f64,
+    /// The wearer's body mass (kg).
     pub mass_kg: f64,
     /// Stride duration × this (1: the motion's own cadence).
     pub duration_ratio: f64,
+    /// The joint's name.
     pub joint: String,
+    /// Peak joint torque of the variant's demand with the drives on the model (N·m).
     pub peak_torque_nm: f64,
+    /// Peak joint speed of that demand (rad/s).
     pub peak_speed_radps: f64,
+    /// Whether the chosen drive fails no check (and lacks no data) there.
     pub passed: bool,
+    /// Its smallest margin of the checks that ran (+∞ if none).
     pub min_margin: f64,
     /// The check with the smallest margin.
     pub binding_check: Option<&'static str>,
+    /// The checks it fails or cannot judge.
     pub failing: Vec<FailingCheck>,
 }
 
 /// The chosen design across the variants.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Sensitivity {
+    /// The population's sex (the design's, male when the design gives none).
     pub sex: &'static str,
+    /// The population the sizes come from (NHANES 2017–2020, described).
     pub population: String,
+    /// One per variant and joint with a chosen drive.
     pub rows: Vec<SensitivityRow>,
+    /// How the variants were made, in words.
     pub notes: Vec<String>,
 }
 
