@@ -234,17 +234,21 @@ fn rotary_displacement(r: &exoforge_catalog::RotaryHydraulic) -> Option<f64> {
 /// One joint's hydraulic actuator over the stride.
 #[derive(Clone, Debug)]
 pub struct JointResult {
+    /// The joint's name.
     pub name: String,
     /// "cylinder" or "rotary".
     pub kind: &'static str,
     /// Per stride sample (cylinders; `None` for a rotary motor).
     pub samples: Vec<Option<CylinderSample>>,
-    /// Required supply pressure (Pa) and supply flow (m³/s) per sample.
+    /// Required supply pressure per sample (Pa).
     pub pressure_pa: Vec<f64>,
+    /// Flow the supply delivers per sample (m³/s, ≥ 0): the filled chamber's, or D_r·|q̇|.
     pub flow_m3ps: Vec<f64>,
+    /// The cylinder's extremes over the stride (lengths, stroke, forces, pressure, flow, power).
     pub summary: Option<CylinderSummary>,
     /// Over the joint's range of motion: (min length, max length, min moment arm) (m).
     pub rom: Option<(f64, f64, f64)>,
+    /// The cylinder's bore and rod diameters (m); `None` for a rotary motor.
     pub size: Option<CylinderSize>,
     /// Rotary motor displacement (m³/rad).
     pub displacement: Option<f64>,
@@ -252,9 +256,13 @@ pub struct JointResult {
     pub source: String,
     /// The catalog part's mass (kg), where the size is a catalog part that has one.
     pub mass_kg: Option<f64>,
+    /// max |τ| of the joint over the stride (N·m).
     pub peak_torque_nm: f64,
+    /// Largest required supply pressure over the stride (Pa).
     pub peak_pressure_pa: f64,
+    /// Largest supply flow over the stride (m³/s).
     pub peak_flow_m3ps: f64,
+    /// Largest hydraulic power, τ·q̇/(1 − loss) or F·L̇/(1 − loss), signed (W).
     pub peak_power_w: f64,
     /// Effective supply pressure (Pa), supply × (1 − loss).
     pub supply_pa_eff: f64,
@@ -265,7 +273,9 @@ pub struct JointResult {
 /// What [`evaluate_leg`] needs besides the motion: the geometry file, the supply pressure
 /// override (MPa), and which technology (the geometry's actuators, or rotary motors).
 pub struct LegInputs<'a> {
+    /// The hydraulic geometry file; `None`: the bundled leg layout (Glowinski et al. 2020).
     pub geometry: Option<&'a PathBuf>,
+    /// Supply pressure (MPa) over the geometry file's (default [`DEFAULT_PRESSURE_MPA`]).
     pub pressure_mpa: Option<f64>,
     /// A rotary vane motor on every joint's axis instead of the geometry's actuators (the other
     /// hydraulic technology, as the LIMPACT's), sized from the catalog or continuously.
@@ -275,7 +285,9 @@ pub struct LegInputs<'a> {
 /// A hydraulic evaluation of a leg.
 #[derive(Clone, Debug)]
 pub struct LegHydraulics {
+    /// One per actuated joint, hip to ankle.
     pub joints: Vec<JointResult>,
+    /// Supply pressure p_s (Pa).
     pub supply_pa: f64,
     /// Geometry, cylinder model, catalog and checks, as sentences.
     pub notes: Vec<String>,
@@ -729,6 +741,7 @@ impl crate::study::Prepared {
 /// (assistance fraction and safety factor applied, the exoskeleton's frame and payload on the
 /// model, no actuator masses), their torques per sample (hip, knee, ankle) and the leg worn.
 pub struct HydraulicDemand {
+    /// One per design joint, in the design's order.
     pub profiles: Vec<exoforge_core::sizing::JointProfile>,
     tau: Vec<[f64; 3]>,
     chain: SagittalChain,
