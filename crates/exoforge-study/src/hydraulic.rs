@@ -275,7 +275,7 @@ pub struct JointResult {
 pub struct LegInputs<'a> {
     /// The hydraulic geometry file; `None`: the bundled leg layout (Glowinski et al. 2020).
     pub geometry: Option<&'a PathBuf>,
-    /// Supply pressure (MPa) over the geometry file's (default [`DEFAULT_PRESSURE_MPA`]).
+    /// Supply pressure (MPa) over the geometry file's (default 8 MPa).
     pub pressure_mpa: Option<f64>,
     /// A rotary vane motor on every joint's axis instead of the geometry's actuators (the other
     /// hydraulic technology, as the LIMPACT's), sized from the catalog or continuously.
