@@ -33,7 +33,12 @@ pub enum TimeScaling {
     /// Durations × r.
     Ratio(f64),
     /// From the walking speed it was recorded at to another (m/s).
-    WalkingSpeed { from_mps: f64, to_mps: f64 },
+    WalkingSpeed {
+        /// The walking speed the motion was recorded at (m/s).
+        from_mps: f64,
+        /// The walking speed to replay it at (m/s).
+        to_mps: f64,
+    },
 }
 
 /// What the user said about the motion.
@@ -41,17 +46,21 @@ pub enum TimeScaling {
 pub struct MotionSpec {
     /// A bundled motion's name (`exoforge motion list`) or a motion file's path.
     pub name_or_path: String,
-    /// OpenSim ground-reaction `.mot` and ExternalLoads XML for an OpenSim coordinates file.
+    /// OpenSim ground-reaction `.mot` for an OpenSim coordinates file.
     pub grf: Option<PathBuf>,
+    /// OpenSim ExternalLoads XML that assigns the `grf` columns to the feet.
     pub external_loads: Option<PathBuf>,
     /// Duration of a cycle-normalised motion (s).
     pub cycle_duration_s: Option<f64>,
+    /// The side studied: its events choose the stride.
     pub side: Side,
     /// Low-pass cutoff of the derivatives (Hz); 0 = finite differences of the samples.
     pub cutoff_hz: f64,
+    /// Replay at another cadence (motions without measured ground reactions only).
     pub time_scaling: Option<TimeScaling>,
-    /// Heel strike / toe off (% of the stride) for a motion without events.
+    /// Heel strike (% of the stride, default 0) instead of the motion's events.
     pub heel_strike_pct: Option<f64>,
+    /// Toe off (% of the stride, default [`DEFAULT_TOE_OFF_PCT`]) instead of the motion's events.
     pub toe_off_pct: Option<f64>,
 }
 
@@ -82,8 +91,11 @@ impl Default for MotionSpec {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StrideSource {
+    /// From the studied side's first heel strike to its next.
     HeelStrikes,
+    /// The motion is one declared periodic cycle: the whole of it.
     DeclaredCycle,
+    /// Neither: the whole recording.
     WholeRecording,
 }
 
@@ -91,25 +103,35 @@ pub enum StrideSource {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EventsSource {
+    /// The motion's own events (from its source or detected in its ground reaction).
     Motion,
     /// Detected from the foot kinematics (the motion had none; [`PreparedMotion::adopt_kinematic_events`]).
     FootKinematics,
+    /// Given by the user (heel strike / toe off %).
     Given,
+    /// Assumed: heel strike at 0 %, toe off at [`DEFAULT_TOE_OFF_PCT`].
     Assumed,
 }
 
 /// The stride a study evaluates: samples `start_index .. end_index` of the motion.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Stride {
+    /// The side whose stride it is.
     pub side: Side,
+    /// Index of the stride's first sample in the motion.
     pub start_index: usize,
     /// One past the last sample.
     pub end_index: usize,
+    /// Time of the first sample (s).
     pub start_s: f64,
+    /// The stride's duration (s): heel strike to heel strike, the declared period, or the
+    /// recording's span plus one sample interval.
     pub duration_s: f64,
+    /// Which rule chose it.
     pub source: StrideSource,
     /// Heel strike and toe off as fractions of the stride from its first sample.
     pub events: GaitEvents,
+    /// Where `events` came from.
     pub events_source: EventsSource,
 }
 
@@ -156,8 +178,11 @@ impl Stride {
 /// The motion loaded, rescaled and differentiated, with its trial subject.
 #[derive(Clone, Debug)]
 pub struct PreparedMotion {
+    /// The motion as loaded (rescaled and with every derivative filled), its subject and source.
     pub loaded: LoadedMotion,
+    /// The stride the study evaluates.
     pub stride: Stride,
+    /// The motion's source, warnings, filter, scaling and stride, in words.
     pub notes: Vec<String>,
 }
 
@@ -391,9 +416,15 @@ pub enum MotionView {
     /// The samples as loaded and differentiated.
     AsRecorded,
     /// Natural cubic splines at a uniform rate (Hz) over the recording.
-    Resampled { rate_hz: f64 },
+    Resampled {
+        /// Sample rate of the resampled motion (Hz).
+        rate_hz: f64,
+    },
     /// One gait cycle normalised to `points` samples, 0–100 %.
-    OneCycle { points: usize },
+    OneCycle {
+        /// Number of samples over the cycle.
+        points: usize,
+    },
 }
 
 /// `motion` as `view` shows it, with the cycle duration (s) where it is one cycle.
