@@ -39,12 +39,17 @@ impl Default for BspChoice {
 /// What the user said about the person; every field optional (see the module's rule).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PersonSpec {
+    /// Sex of the body-segment table; `None`: the trial's, else the male table (said in the notes).
     pub sex: Option<Sex>,
+    /// Stature (m); `None`: the trial subject's.
     pub stature_m: Option<f64>,
+    /// Body mass (kg); `None`: the trial subject's.
     pub body_mass_kg: Option<f64>,
+    /// The body-segment table (default de Leva 1996).
     pub bsp: BspChoice,
     /// Measured segment lengths (m), each replacing the stature rule for its segment.
     pub lengths_m: Vec<(Segment, f64)>,
+    /// One trunk segment or de Leva's three.
     pub trunk: TrunkSegmentation,
 }
 
@@ -82,10 +87,13 @@ pub enum PersonSource {
 /// The person as the study uses them.
 #[derive(Clone, Debug)]
 pub struct Person {
+    /// Which rule resolved the person.
     pub source: PersonSource,
     /// `None` for a trial subject whose sex the source does not give.
     pub sex: Option<Sex>,
+    /// Stature (m); `None` for a trial subject whose source does not give it.
     pub stature_m: Option<f64>,
+    /// Body mass (kg).
     pub body_mass_kg: f64,
     /// One leg, the rest of the body as the pelvis's load.
     pub leg: SagittalChain,
@@ -93,6 +101,7 @@ pub struct Person {
     pub parameters: Option<SubjectParameters>,
     /// The table's name ("de Leva 1996 …") or the trial's.
     pub model: String,
+    /// How the person was resolved (defaults, table renormalisation), in words.
     pub notes: Vec<String>,
 }
 
@@ -230,8 +239,11 @@ pub fn resolve(
 /// How a front end names the person's inputs in its messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PersonFlags {
+    /// The name of the sex input (`--sex`, `[person] sex`).
     pub sex: &'static str,
+    /// The name of the stature input.
     pub stature: &'static str,
+    /// The name of the body-mass input.
     pub mass: &'static str,
 }
 
