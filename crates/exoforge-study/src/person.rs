@@ -39,7 +39,7 @@ impl Default for BspChoice {
 /// What the user said about the person; every field optional (see the module's rule).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PersonSpec {
-    /// Sex of the body-segment table; `None`: the trial's, else the male table (said in the notes).
+    /// Sex (it selects the body-segment table); `None`: the male table, said in the notes.
     pub sex: Option<Sex>,
     /// Stature (m); `None`: the trial subject's.
     pub stature_m: Option<f64>,

@@ -63,14 +63,18 @@ pub const MAX_SUBJECTS: u64 = 1_000_000_000;
 /// The stride every subject performs, their tables and exoskeleton.
 #[derive(Clone, Debug)]
 pub struct PopulationSetup {
+    /// The stride every subject performs: leg states, support share and duration per sample.
     pub cycle: Cycle,
+    /// Where the stride's ground reaction came from (measured or estimated).
     pub ground: GroundSource,
     /// Male and female tables.
     pub tables: [BspTable; 2],
+    /// The exoskeleton every subject wears, if the study has one.
     pub exo: Option<Exoskeleton>,
     /// Per table, the reference person whose torques every proportional subject's follow from
     /// (exoforge_core::population::similarity); none with an exoskeleton.
     pub references: [Option<SimilarReference>; 2],
+    /// The stride, ground and exoskeleton, in words.
     pub notes: Vec<String>,
 }
 
@@ -170,8 +174,11 @@ impl PopulationSetup {
 /// Which sexes to sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SexChoice {
+    /// Men and women (the model's male share).
     Both,
+    /// Men only.
     Male,
+    /// Women only.
     Female,
 }
 
@@ -182,8 +189,11 @@ pub enum SubjectSource {
     Listed(Vec<Subject>),
     /// `count` subjects sampled from `model` with `seed`.
     Sampled {
+        /// The stature–mass model of each sex, the male share and the sampling.
         model: PopulationModel,
+        /// Number of subjects.
         count: u64,
+        /// Seed of the random streams (subject `i` has its own, from `seed` and `i`).
         seed: u64,
     },
 }
@@ -254,7 +264,9 @@ pub fn fitted_model(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "ShardData")]
 pub struct Shard {
+    /// The shard's number, 1-based (`I` of `I/N`).
     pub index: u64,
+    /// The number of shards (`N`).
     pub count: u64,
 }
 
@@ -331,7 +343,9 @@ pub trait RowWriter: Sync {
 pub struct PopulationRun {
     /// The statistics of the shard run (the whole population for [`Shard::WHOLE`]).
     pub part: PopulationPart,
+    /// Worker threads the run used.
     pub threads: usize,
+    /// Wall-clock time of the run (s).
     pub elapsed_s: f64,
 }
 
