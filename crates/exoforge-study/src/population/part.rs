@@ -28,8 +28,11 @@ pub const PART_VERSION: u32 = 1;
 /// Subject indices `start..end` of `total`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SubjectRange {
+    /// First subject index of the range.
     pub start: u64,
+    /// One past the last subject index.
     pub end: u64,
+    /// Number of subjects of the whole run.
     pub total: u64,
 }
 
@@ -45,7 +48,9 @@ pub struct PopulationPart {
     pub exoforge_version: String,
     /// [`fingerprint`] of the study inputs: parts of different studies are not merged.
     pub fingerprint: String,
+    /// Which shard of the run this is ([`Shard::WHOLE`] after a merge).
     pub shard: Shard,
+    /// The subject indices it covers.
     pub subjects: SubjectRange,
     /// The metrics of every group, in order (units in the names).
     pub metric_names: Vec<String>,
@@ -53,6 +58,8 @@ pub struct PopulationPart {
     pub relative_accuracy: f64,
     /// What the run was (model fits, motion, exoskeleton): the first part's, after a merge.
     pub notes: Vec<String>,
+    /// Per group and over everyone: each metric's count, sums, extremes and sketch; the
+    /// coverage count.
     pub stats: PopulationStats,
 }
 
@@ -63,20 +70,29 @@ pub enum PercentileAccuracy {
     /// From all values, sorted (type 7).
     Exact,
     /// From the DDSketch: |P̂ − P| ≤ relative_accuracy · |P| (values of one sign).
-    Sketch { relative_accuracy: f64 },
+    Sketch {
+        /// The sketch's relative accuracy α.
+        relative_accuracy: f64,
+    },
 }
 
 /// The statistics of a run or merged parts, ready to show: per group and over everyone, one
 /// [`Summary`] per metric (in the order of `metric_names`), and the coverage.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PopulationSummary {
+    /// Number of subjects summarised.
     pub subjects: u64,
+    /// The metrics, in the order of every group's summaries (units in the names).
     pub metric_names: Vec<String>,
     /// The fractions (0–1) the summaries' `percentiles` are at.
     pub percentiles: Vec<f64>,
+    /// Whether the percentiles are exact or from the sketch.
     pub percentile_accuracy: PercentileAccuracy,
+    /// Per group (the sex, or a subjects-file column), one summary per metric.
     pub groups: BTreeMap<String, Vec<Summary>>,
+    /// Over everyone, one summary per metric.
     pub all: Vec<Summary>,
+    /// How many subjects the actuator set covers (share, 95 % interval, binding check), if given.
     pub coverage: Option<CoverageReport>,
 }
 
@@ -230,8 +246,11 @@ impl PopulationPart {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{message}")]
 pub struct MergeError {
+    /// Index of the offending part, if one part is.
     pub part: Option<usize>,
+    /// Index of the part it clashes with (the same shard given twice).
     pub also: Option<usize>,
+    /// What is wrong, in words.
     pub message: String,
 }
 
