@@ -37,7 +37,9 @@ pub enum TorqueMethod {
 /// Options of a study.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct StudyOptions {
+    /// Dynamic (default) or static torques (gravity only: q̇ = q̈ = 0).
     pub mode: DynamicsMode,
+    /// How joint torques are computed (default [`TorqueMethod::Exoforge`]).
     pub method: TorqueMethod,
 }
 
@@ -53,9 +55,13 @@ impl Default for StudyOptions {
 /// What a study is about.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Study {
+    /// Who walks the motion (resolved by [`crate::person`]'s rule).
     pub person: PersonSpec,
+    /// The exoskeleton worn, if any.
     pub exoskeleton: ExoSpec,
+    /// The motion and how its stride is chosen.
     pub motion: MotionSpec,
+    /// Dynamics mode and torque method.
     pub options: StudyOptions,
     /// How the front end names the person's inputs in messages.
     pub person_flags: Option<PersonFlags>,
@@ -67,16 +73,19 @@ pub struct Study {
 pub enum GroundSource {
     /// The trial's measured reaction on the studied foot, scaled by the one rule.
     Measured {
-        /// Mass the trial's stride-mean vertical force carries (kg), and over how many feet it
-        /// was measured (1: the other foot taken half a stride later).
+        /// Mass the trial's stride-mean vertical force carries (kg).
         supported_mass_kg: f64,
+        /// Feet the force was measured on (1: the other foot taken half a stride later).
         feet_measured: usize,
+        /// Thigh + shank of the trial's subject (m): the reaction's length scale.
         trial_leg_length_m: f64,
     },
     /// No measured reaction: estimated from the motion's kinematics for a body of
     /// `body_mass_kg` ([`crate::ground`]), then scaled by the same rule as a measured one.
     Estimated {
+        /// Mass of the body the estimate carries (kg).
         body_mass_kg: f64,
+        /// Thigh + shank of that body (m): the reaction's length scale.
         trial_leg_length_m: f64,
         /// The hip trajectory was rebuilt from the feet on the floor (the motion had none).
         hip_reconstructed: bool,
@@ -90,18 +99,24 @@ pub enum GroundSource {
 /// A study prepared once.
 #[derive(Clone, Debug)]
 pub struct Prepared {
+    /// The motion, loaded and differentiated, with its chosen stride.
     pub motion: PreparedMotion,
+    /// The person, resolved.
     pub person: Person,
+    /// The exoskeleton worn, read and validated, and where it came from.
     pub exoskeleton: Option<NamedExoskeleton>,
     /// The stride's leg states, support shares, sample durations and trial ground reaction.
     pub cycle: Cycle,
+    /// Where the stride's ground reaction comes from.
     pub ground: GroundSource,
+    /// The study's dynamics mode and torque method.
     pub options: StudyOptions,
     /// Published moments per kg for comparison (hip, knee, ankle per stride sample).
     pub reference_moments_nm_per_kg: Option<[Vec<f64>; 3]>,
     /// The person's own inertia about each leg joint (kg·m², everything distal, limb straight;
     /// [`exoforge_core::template::SagittalChain::distal_inertia_kgm2`]), computed once.
     pub limb_inertia_kgm2: Vec<f64>,
+    /// The motion's, person's and ground reaction's notes, in words, for every output.
     pub notes: Vec<String>,
 }
 
