@@ -26,35 +26,47 @@ pub const JOINTS: [&str; 3] = ["hip", "knee", "ankle"];
 /// The three parts of each joint torque (N·m per sample, hip/knee/ankle).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TorqueSplit {
+    /// τ_limb: the person alone (no exoskeleton).
     pub limb_nm: Vec<[f64; 3]>,
+    /// τ_structure: the exoskeleton without reflected inertia, less τ_limb.
     pub structure_nm: Vec<[f64; 3]>,
+    /// τ_drive: the full torque less the exoskeleton without reflected inertia (N²J·q̈).
     pub drive_nm: Vec<[f64; 3]>,
 }
 
 /// One joint's figures over the stride.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointTorqueSummary {
+    /// The joint's name (one of [`JOINTS`]).
     pub joint: &'static str,
+    /// max |τ| over the stride (N·m).
     pub peak_abs_torque_nm: f64,
     /// Time-weighted RMS over the stride.
     pub rms_torque_nm: f64,
+    /// max |τ·q̇| over the stride (W); 0 for the paper's static equations.
     pub peak_abs_power_w: f64,
-    /// Peak |τ| of each part of the split, when the exoskeleton is worn.
+    /// Peak |τ_limb| (N·m), when the exoskeleton is worn; each part's own peak.
     pub limb_peak_abs_torque_nm: Option<f64>,
+    /// Peak |τ_structure| (N·m), when the exoskeleton is worn.
     pub structure_peak_abs_torque_nm: Option<f64>,
+    /// Peak |τ_drive| (N·m), when the exoskeleton is worn.
     pub drive_peak_abs_torque_nm: Option<f64>,
-    /// The drive's reflected inertia at the joint (kg·m²) and the limb's own inertia about the
-    /// joint (everything distal, limb straight), when the exoskeleton has a drive there.
+    /// The drives' reflected inertia at the joint (kg·m²), when the exoskeleton has a drive
+    /// there.
     pub reflected_inertia_kgm2: Option<f64>,
+    /// The limb's own inertia about the joint (kg·m², everything distal, limb straight), beside
+    /// `reflected_inertia_kgm2`.
     pub limb_inertia_kgm2: Option<f64>,
 }
 
 /// Masses of the model (kg).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Masses {
+    /// The person's body mass.
     pub body_kg: f64,
-    /// The exoskeleton file's side, and the whole worn exoskeleton (both sides).
+    /// The exoskeleton file's side (0 without one).
     pub exoskeleton_one_side_kg: f64,
+    /// The whole worn exoskeleton, both sides (twice the file's side).
     pub exoskeleton_worn_kg: f64,
     /// One leg chain with its exoskeleton parts (the pelvis carrying the rest of the body).
     pub leg_chain_kg: f64,
@@ -63,31 +75,48 @@ pub struct Masses {
 /// Joint torques over the stride.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TorqueResult {
+    /// The motion's name.
     pub motion: String,
+    /// The stride evaluated.
     pub stride: Stride,
+    /// The person, in one line ([`crate::person::Person::describe`]).
     pub person: String,
+    /// The exoskeleton's name and source, `name (source)`.
     pub exoskeleton: Option<String>,
+    /// Dynamic or static torques.
     pub mode: DynamicsMode,
+    /// How the torques were computed.
     pub method: TorqueMethod,
+    /// Where the stride's ground reaction comes from.
     pub ground: GroundSource,
     /// Forces × k, positions × s applied to the trial's reaction (measured reactions only).
     pub ground_scaling: Option<GroundScaling>,
+    /// Body, exoskeleton and leg-chain masses.
     pub masses: Masses,
+    /// Time of each stride sample (s, the motion's clock).
     pub time_s: Vec<f64>,
+    /// Each sample's place in the gait cycle (%, 0 at the stride's start).
     pub gait_cycle_pct: Vec<f64>,
     /// "stance" or "swing" per sample ("—" for the paper's static equations).
     pub phase: Vec<&'static str>,
     /// Share of the upper body carried (support/swing model).
     pub support_share: Vec<Option<f64>>,
+    /// Joint angles per sample, hip/knee/ankle (rad; + = flexion, dorsiflexion).
     pub angle_rad: Vec<[f64; 3]>,
+    /// Joint angular velocities per sample, hip/knee/ankle (rad/s).
     pub velocity_radps: Vec<[f64; 3]>,
+    /// Joint torques per sample, hip/knee/ankle (N·m; the generalised force conjugate to the
+    /// angle, on the distal segment; + = flexion, dorsiflexion).
     pub torque_nm: Vec<[f64; 3]>,
     /// τ·q̇ (W); `None` for the paper's static equations.
     pub power_w: Option<Vec<[f64; 3]>>,
+    /// τ = τ_limb + τ_structure + τ_drive (module docs), when the exoskeleton is worn.
     pub split: Option<TorqueSplit>,
     /// The source's published moments (per kg × body mass, Exoforge's sign).
     pub published_nm: Option<Vec<[f64; 3]>>,
+    /// Per joint, hip/knee/ankle: peaks, RMS and the split's peaks.
     pub joints: Vec<JointTorqueSummary>,
+    /// The study's notes and the method, split, scaling and sign convention, in words.
     pub notes: Vec<String>,
 }
 
