@@ -9,6 +9,7 @@
 //! result; none computes physics of its own. Nothing here prints or exits: errors are values
 //! ([`StudyError`]).
 
+#![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod catalog;

@@ -28,7 +28,8 @@ pub struct UrdfDynamics {
     pub model: String,
     /// The model's joint names, in its order (the order of `tau_` and `H` indices).
     pub joints: Vec<String>,
-    /// One name per value of a row: `tau_<joint>_Nm`/`_N`, or `H[<i>,<j>]_kgm2`/`_kgm`/`_kg`, row-major.
+    /// One name per value of a row: `tau_<joint>_Nm`/`_N`, or `H[<i>,<j>]_kgm2`/`_kgm`/`_kg`
+    /// (row-major).
     pub columns: Vec<String>,
     /// One row per state of the CSV, in `columns`' order (SI units).
     pub rows: Vec<Vec<f64>>,

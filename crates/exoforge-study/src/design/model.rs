@@ -24,7 +24,8 @@ pub struct DesignJoint {
     /// Share of the joint torque the drive supplies (0–1): the design's `[joints.X]`, else the
     /// drive's role in the exoskeleton file, else 1.
     pub assistance_fraction: f64,
-    /// Factor on the torque demand, τ × assistance × factor (1–10; default [`DEFAULT_SAFETY_FACTOR`]).
+    /// Factor on the torque demand, τ × assistance × factor (1–10; default
+    /// [`DEFAULT_SAFETY_FACTOR`]).
     pub safety_factor: f64,
     /// Whether the wearer back-drives the drive in swing (the exoskeleton file's role): the
     /// reflected-inertia limit applies only then.

@@ -28,7 +28,8 @@ pub const DURATION_RATIOS: [f64; 2] = [0.8, 1.25];
 /// One joint of one variant.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SensitivityRow {
-    /// The variant's name (`P50 stature and mass`, `P5 stature, P95 mass`, `P50, stride × 0.8`, …).
+    /// The variant's name (`P50 stature and mass`, `P5 stature, P95 mass`, `P50, stride × 0.8`,
+    /// …).
     pub variant: String,
     /// The wearer's stature (m).
     pub stature_m: f64,
