@@ -166,7 +166,7 @@ pub struct MassItem {
     pub item: String,
     /// Both legs' mass of it (kg).
     pub mass_kg: f64,
-    /// Where the mass comes from (the exoskeleton file, or the chosen part).
+    /// Where the mass comes from, in words (the exoskeleton file, or the chosen part).
     pub basis: String,
 }
 
