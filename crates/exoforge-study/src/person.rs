@@ -71,6 +71,7 @@ impl PersonSpec {
             && self.body_mass_kg.is_none()
             && self.lengths_m.is_empty()
             && self.bsp == BspChoice::default()
+            && self.trunk == TrunkSegmentation::default()
     }
 }
 

@@ -301,7 +301,8 @@ impl Shard {
     /// The subject indices of this shard of `total` subjects.
     pub fn range(&self, total: u64) -> Range<u64> {
         let at = |k: u64| (u128::from(k) * u128::from(total) / u128::from(self.count)) as u64;
-        at(self.index - 1)..at(self.index)
+        // Saturating: the fields are public, a hand-made shard 0 gives an empty range.
+        at(self.index.saturating_sub(1))..at(self.index)
     }
 }
 

@@ -176,6 +176,14 @@ fn a_shard_is_the_same_for_any_thread_count_and_parts_that_do_not_belong_togethe
     // Missing.
     let e = message(&parts[..2]);
     assert!(e.message.contains("3/3 missing") && e.part.is_none(), "{e}");
+    // A part claiming a split of 10⁹: refused by what is missing, without room for 10⁹ shards.
+    let mut huge = parts[0].clone();
+    huge.shard = Shard::new(1, 1_000_000_000).unwrap();
+    let e = message(&[huge]);
+    assert!(
+        e.message.contains("2/1000000000") && e.message.contains("and 999999989 more missing"),
+        "{e}"
+    );
     // Duplicate.
     let e = message(&[parts[0].clone(), parts[1].clone(), parts[1].clone()]);
     assert!(e.message.contains("2/3 given twice"), "{e}");

@@ -68,6 +68,9 @@ pub struct Sensitivity {
 
 /// The `p`-th percentile (0–100) of sorted `v`, linear between order statistics.
 fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
     let x = p / 100.0 * (sorted.len() - 1) as f64;
     let (i, f) = (x.floor() as usize, x.fract());
     let next = sorted[(i + 1).min(sorted.len() - 1)];

@@ -271,7 +271,8 @@ pub fn merge(parts: &[PopulationPart]) -> Result<PopulationPart, MergeError> {
     };
     let count = first.shard.count;
     let total = first.subjects.total;
-    let mut by_index: Vec<Option<usize>> = vec![None; count as usize];
+    // Shard index → part, sized by the parts given (not by the count a file claims).
+    let mut by_index: std::collections::BTreeMap<u64, usize> = Default::default();
     for (k, p) in parts.iter().enumerate() {
         if p.fingerprint != first.fingerprint {
             return Err(refuse(
@@ -291,32 +292,41 @@ pub fn merge(parts: &[PopulationPart]) -> Result<PopulationPart, MergeError> {
                 ),
             ));
         }
-        let slot = &mut by_index[(p.shard.index - 1) as usize];
-        if let Some(other) = *slot {
+        if let Some(&other) = by_index.get(&p.shard.index) {
             return Err(MergeError {
                 part: Some(k),
                 also: Some(other),
                 message: format!("shard {} given twice", p.shard),
             });
         }
-        *slot = Some(k);
+        by_index.insert(p.shard.index, k);
     }
-    let missing: Vec<String> = by_index
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.is_none())
-        .map(|(i, _)| format!("{}/{count}", i + 1))
+    // The first few shard numbers without a part (at most parts + 10 steps).
+    let mut given = by_index.keys().copied().peekable();
+    let missing: Vec<String> = (1..=count)
+        .filter(|i| {
+            while given.next_if(|g| g < i).is_some() {}
+            given.next_if_eq(i).is_none()
+        })
+        .take(10)
+        .map(|i| format!("{i}/{count}"))
         .collect();
     if !missing.is_empty() {
+        let more = count - by_index.len() as u64 - missing.len() as u64;
         return Err(refuse(
             None,
             format!(
-                "shard(s) {} missing: merge needs all {count} shards",
-                missing.join(", ")
+                "shard(s) {}{} missing: merge needs all {count} shards",
+                missing.join(", "),
+                if more > 0 {
+                    format!(" and {more} more")
+                } else {
+                    String::new()
+                }
             ),
         ));
     }
-    let mut order = by_index.into_iter().flatten();
+    let mut order = by_index.into_values();
     let k0 = order.next().expect("at least one shard");
     let mut stats = parts[k0].stats.clone();
     for k in order {
