@@ -9,13 +9,12 @@ use exoforge_study::catalog::CatalogChoice;
 use exoforge_study::core::sizing::{
     evaluate, select_joint, GearboxSpec, MotorDemand, RankBy, SearchOrder,
 };
-use exoforge_study::design::design_from_file;
+use exoforge_study::design::{design_from_file, DesignRun};
 
-#[test]
-fn every_summarised_candidate_equals_its_full_evaluation() {
-    let cfg = DesignFile::default();
-    let d = design_from_file(
-        &cfg,
+/// The default design on the bundled catalog.
+fn default_design() -> DesignRun {
+    design_from_file(
+        &DesignFile::default(),
         None,
         CatalogChoice::Bundled,
         DataPolicy::DEFAULT,
@@ -23,7 +22,12 @@ fn every_summarised_candidate_equals_its_full_evaluation() {
         None,
         &|_, _, _| {},
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn every_summarised_candidate_equals_its_full_evaluation() {
+    let d = default_design();
     let (motors, gearboxes) = (&d.parts.motor_specs, &d.parts.gearbox_specs);
     let mut compared = 0;
     let (mut passed, mut rejected) = (0, 0);
@@ -90,17 +94,7 @@ fn every_summarised_candidate_equals_its_full_evaluation() {
 /// the band is one interval, as the ratio study's end-to-end scan takes it to be.
 #[test]
 fn every_ratio_inside_a_band_passes_and_just_outside_fails() {
-    let cfg = DesignFile::default();
-    let d = design_from_file(
-        &cfg,
-        None,
-        CatalogChoice::Bundled,
-        DataPolicy::DEFAULT,
-        None,
-        None,
-        &|_, _, _| {},
-    )
-    .unwrap();
+    let d = default_design();
     let o = &d.options.ratio_study;
     let motor_checks_pass =
         |p: &exoforge_study::core::sizing::JointProfile, key: &str, ratio: f64| {
