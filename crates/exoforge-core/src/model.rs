@@ -10,7 +10,7 @@
 //! after the joint motion, so ⁱX_λ(q) = X_J(qᵢ) · X_tree,ᵢ.
 
 use crate::dynamics::planar::PlanarBody;
-use crate::spatial::{axis_angle, Mat3, Motion, SpatialInertia, Transform, Vec3};
+use crate::spatial::{axis_angle, Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -46,8 +46,8 @@ pub struct Joint {
     pub limits: JointLimits,
     /// Armature (kg·m² or kg): rotor/reflected inertia added to H(q)ᵢᵢ.
     pub armature: f64,
-    /// (index, sign) when the axis is ±x, ±y or ±z: the rotation then needs no Rodrigues
-    /// formula. Set by [`ModelBuilder::add_body`].
+    /// (index, sign) when the axis is exactly ±x, ±y or ±z: the rotation then needs no
+    /// Rodrigues formula and Sᵀf is one component. Set by [`ModelBuilder::add_body`].
     pub(crate) aligned_axis: Option<(usize, f64)>,
 }
 
@@ -86,6 +86,18 @@ impl Joint {
         }
     }
 
+    /// Sᵀf: the generalised force of the spatial force `f` along this joint (N·m for revolute,
+    /// N for prismatic joints): a·n or a·f, one component of f for an axis-aligned joint.
+    #[inline]
+    pub fn project_force(&self, f: &Force) -> f64 {
+        match (self.kind, self.aligned_axis) {
+            (JointKind::Revolute, Some((k, sign))) => sign * f.angular[k],
+            (JointKind::Prismatic, Some((k, sign))) => sign * f.linear[k],
+            (JointKind::Revolute, None) => self.axis.dot(&f.angular),
+            (JointKind::Prismatic, None) => self.axis.dot(&f.linear),
+        }
+    }
+
     /// ⁱX_λ(q) = X_J(q) · X_tree. For a revolute joint X_J = (R(a, q)ᵀ, 0); for a prismatic
     /// joint X_J = (1, a q) (RBDA Table 4.1).
     #[inline]
@@ -96,11 +108,11 @@ impl Joint {
                 // Eⱼ·E_tree change: rowᵢ = c·rowᵢ + s·rowⱼ, rowⱼ = −s·rowᵢ + c·rowⱼ.
                 Some((k, sign)) => {
                     let (s, c) = (sign * q).sin_cos();
-                    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-                    let mut rot = tree.rot;
-                    let (ri, rj) = (tree.rot.row(i), tree.rot.row(j));
-                    rot.set_row(i, &(ri * c + rj * s));
-                    rot.set_row(j, &(rj * c - ri * s));
+                    let rot = match k {
+                        0 => rotate_rows::<1, 2>(&tree.rot, c, s),
+                        1 => rotate_rows::<2, 0>(&tree.rot, c, s),
+                        _ => rotate_rows::<0, 1>(&tree.rot, c, s),
+                    };
                     Transform {
                         rot,
                         trans: tree.trans,
@@ -117,6 +129,19 @@ impl Joint {
             },
         }
     }
+}
+
+/// E with rows I, J replaced by c·rowᵢ + s·rowⱼ and c·rowⱼ − s·rowᵢ: the rotation about the
+/// third coordinate axis applied to E (constant indices, so the compiler unrolls it).
+#[inline(always)]
+fn rotate_rows<const I: usize, const J: usize>(e: &Mat3, c: f64, s: f64) -> Mat3 {
+    let mut rot = *e;
+    for col in 0..3 {
+        let (ri, rj) = (e[(I, col)], e[(J, col)]);
+        rot[(I, col)] = ri * c + rj * s;
+        rot[(J, col)] = rj * c - ri * s;
+    }
+    rot
 }
 
 /// Index of a movable body; equal to the index of its joint and of its degree of freedom.
@@ -363,8 +388,10 @@ impl ModelBuilder {
             return Err(ModelError::BadAxis(joint.name));
         }
         joint.axis /= n;
+        // Exactly aligned only (the other components zero), so that the shortcuts give the
+        // general formulas' numbers.
         joint.aligned_axis = (0..3)
-            .find(|&k| (joint.axis[k].abs() - 1.0).abs() < 1e-15)
+            .find(|&k| joint.axis[(k + 1) % 3] == 0.0 && joint.axis[(k + 2) % 3] == 0.0)
             .map(|k| (k, joint.axis[k].signum()));
         if !joint.armature.is_finite() || joint.armature < 0.0 {
             return Err(ModelError::BadInertia {

@@ -316,21 +316,30 @@ impl SpatialInertia {
     ///
     /// With h' = Eᵀh and Ī' = EᵀĪE: h_A = h' + m r and
     /// Ī_A = Ī' + m(r·r 1 − r rᵀ) + 2(h'·r) 1 − h' rᵀ − r h'ᵀ (parallel-axis theorem
-    /// written without dividing by m, so massless bodies pass through).
-    #[inline]
+    /// written without dividing by m, so massless bodies pass through). Ī_A is symmetric, so
+    /// only its upper triangle is computed (Ī E, then six entries of Eᵀ(Ī E)).
+    #[inline(always)]
     pub fn transformed_to_parent(&self, x: &Transform) -> SpatialInertia {
-        let r = &x.trans;
-        let h = x.rot.tr_mul(&self.first_moment_kgm);
-        let inertia_rot = x.rot.transpose() * self.inertia_origin_kgm2 * x.rot;
-        let hr = h * r.transpose();
+        let (e, r, m) = (&x.rot, &x.trans, self.mass_kg);
+        let h = e.tr_mul(&self.first_moment_kgm);
+        let ie = self.inertia_origin_kgm2 * e;
+        let diagonal = m * r.dot(r) + 2.0 * h.dot(r);
+        let mut inertia = Mat3::zeros();
+        for col in 0..3 {
+            for row in 0..=col {
+                let rotated = e.column(row).dot(&ie.column(col));
+                let mut v = rotated - m * r[row] * r[col] - h[row] * r[col] - r[row] * h[col];
+                if row == col {
+                    v += diagonal;
+                }
+                inertia[(row, col)] = v;
+                inertia[(col, row)] = v;
+            }
+        }
         SpatialInertia {
-            mass_kg: self.mass_kg,
-            first_moment_kgm: h + r * self.mass_kg,
-            inertia_origin_kgm2: inertia_rot
-                + point_mass_inertia(self.mass_kg, r)
-                + Mat3::identity() * (2.0 * h.dot(r))
-                - hr
-                - hr.transpose(),
+            mass_kg: m,
+            first_moment_kgm: h + r * m,
+            inertia_origin_kgm2: inertia,
         }
     }
 }

@@ -20,6 +20,10 @@ pub struct Workspace {
     pub(crate) acceleration: Vec<Motion>,
     pub(crate) force: Vec<Force>,
     pub(crate) composite: Vec<SpatialInertia>,
+    /// The CRBA's columns Fᵢ = I^c_i Sᵢ on their way to the root, and the body whose frame
+    /// each is currently expressed in.
+    pub(crate) column_force: Vec<Force>,
+    pub(crate) column_frame: Vec<usize>,
     pub(crate) tau: Vec<f64>,
     pub(crate) qdd: Vec<f64>,
     pub(crate) mass_matrix: DMatrix<f64>,
@@ -37,6 +41,8 @@ impl Workspace {
             acceleration: vec![Motion::zero(); n],
             force: vec![Force::zero(); n],
             composite: vec![SpatialInertia::zero(); n],
+            column_force: vec![Force::zero(); n],
+            column_frame: vec![0; n],
             tau: vec![0.0; n],
             qdd: vec![0.0; n],
             mass_matrix: DMatrix::zeros(n, n),

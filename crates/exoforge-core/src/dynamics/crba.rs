@@ -19,30 +19,45 @@ pub fn crba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w DMatrix<
 /// [`crba`] on the joint transforms ⁱX_λ(q) already in the workspace — as the RNEA leaves them
 /// at the same q (no external forces): one set of transforms and sin/cos per forward dynamics
 /// instead of two (the control simulation's reduced dynamics).
+///
+/// One pass from the leaves inward (Pinocchio's order): at body j, I^c_j is complete, so its
+/// column Fⱼ = I^c_j Sⱼ starts; every column then in frame j (j's and its descendants') gives
+/// Hⱼc = Sⱼᵀ F_c, and all of them move to the parent together (F_c ← ʲX_λᵀ F_c, independent
+/// transforms by the same matrix) with I^c_j.
 pub fn crba_on_transforms<'w>(model: &Model, ws: &'w mut Workspace) -> &'w DMatrix<f64> {
     let n = model.dof();
-    for (i, body) in model.bodies.iter().enumerate() {
-        ws.composite[i] = body.inertia;
+    for (composite, body) in ws.composite.iter_mut().zip(&model.bodies) {
+        *composite = body.inertia;
     }
-    for i in (0..n).rev() {
-        if let Some(p) = model.bodies[i].parent {
-            let c = ws.composite[i].transformed_to_parent(&ws.x_parent[i]);
-            ws.composite[p] += c;
+    // Column-major n×n: entry (i, j) at i + j·n.
+    let h = ws.mass_matrix.as_mut_slice();
+    h.fill(0.0);
+    let (columns, frames) = (&mut ws.column_force, &mut ws.column_frame);
+    for j in (0..n).rev() {
+        let body = &model.bodies[j];
+        let joint = &body.joint;
+        columns[j] = ws.composite[j].mul_motion(&joint.motion_subspace());
+        frames[j] = j;
+        for c in j..n {
+            if frames[c] == j {
+                let hjc = joint.project_force(&columns[c]);
+                h[j + c * n] = hjc;
+                h[c + j * n] = hjc;
+            }
         }
-    }
-    ws.mass_matrix.fill(0.0);
-    for i in 0..n {
-        let body = &model.bodies[i];
-        let mut f = ws.composite[i].mul_motion(&body.joint.motion_subspace());
-        ws.mass_matrix[(i, i)] = body.joint.motion_subspace().dot(&f) + body.joint.armature;
-        let mut j = i;
-        while let Some(p) = model.bodies[j].parent {
-            f = ws.x_parent[j].inv_apply_force(&f);
-            j = p;
-            let hij = model.bodies[j].joint.motion_subspace().dot(&f);
-            ws.mass_matrix[(i, j)] = hij;
-            ws.mass_matrix[(j, i)] = hij;
+        h[j + j * n] += joint.armature;
+        if let Some(p) = body.parent {
+            let x = &ws.x_parent[j];
+            for c in j..n {
+                if frames[c] == j {
+                    columns[c] = x.inv_apply_force(&columns[c]);
+                    frames[c] = p;
+                }
+            }
+            let c = ws.composite[j].transformed_to_parent(x);
+            ws.composite[p] += c;
         }
     }
     &ws.mass_matrix
 }
+

@@ -144,7 +144,7 @@ pub(crate) fn rnea_impl<'w>(
         let body = &model.bodies[i];
         let f = ws.force[i];
         let armature = qdd.map_or(0.0, |qdd| body.joint.armature * qdd[i]);
-        ws.tau[i] = body.joint.motion_subspace().dot(&f) + armature;
+        ws.tau[i] = body.joint.project_force(&f) + armature;
         if let Some(p) = body.parent {
             let fp = ws.x_parent[i].inv_apply_force(&f);
             ws.force[p] += fp;
