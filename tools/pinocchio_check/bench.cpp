@@ -88,8 +88,8 @@ int main(int argc, char** argv) {
   const long number = argc > 2 ? std::atol(argv[2]) : 1000000;
   const int repeat = argc > 3 ? std::atoi(argv[3]) : 7;
   const char* cases[] = {"leg3", "chain7"};
-  std::printf("Pinocchio %s (C++, header templates, -O3), median of %d x %ld calls, ns per call\n",
-              PINOCCHIO_VERSION, repeat, number);
+  std::printf("Pinocchio %s (C++, header templates, -O3, %s), median of %d x %ld calls, ns per call\n",
+              PINOCCHIO_VERSION, BENCH_MARCH, repeat, number);
   std::printf("model   algorithm  pin_cpp_ns\n");
   for (const char* name : cases) {
     const pinocchio::Model model = load(dir + "/" + name + ".txt");

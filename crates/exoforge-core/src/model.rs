@@ -186,6 +186,10 @@ pub struct Body {
     pub placement: Transform,
     /// Spatial inertia in this body's frame, including welded children.
     pub inertia: SpatialInertia,
+    /// k when the joint is revolute about exactly ±e_k and the placement has no rotation: ⁱX_λ
+    /// is then a rotation about e_k plus a translation, and the 3D algorithms use the sparse
+    /// products of `dynamics::axis_transform`. Set by [`ModelBuilder::add_body`].
+    pub(crate) axis_rotation: Option<usize>,
 }
 
 /// The immutable kinematic tree. Bodies are stored in topological order (parent < child).
@@ -399,12 +403,17 @@ impl ModelBuilder {
                 reason: format!("armature {} must be finite and ≥ 0", joint.armature),
             });
         }
+        let axis_rotation = match (joint.kind, joint.aligned_axis) {
+            (JointKind::Revolute, Some((k, _))) if placement.rot == Mat3::identity() => Some(k),
+            _ => None,
+        };
         self.model.bodies.push(Body {
             name,
             parent,
             joint,
             placement,
             inertia,
+            axis_rotation,
         });
         Ok(self.model.bodies.len() - 1)
     }

@@ -320,15 +320,35 @@ impl SpatialInertia {
     /// only its upper triangle is computed (Ī E, then six entries of Eᵀ(Ī E)).
     #[inline(always)]
     pub fn transformed_to_parent(&self, x: &Transform) -> SpatialInertia {
-        let (e, r, m) = (&x.rot, &x.trans, self.mass_kg);
-        let h = e.tr_mul(&self.first_moment_kgm);
+        let e = &x.rot;
         let ie = self.inertia_origin_kgm2 * e;
-        let diagonal = m * r.dot(r) + 2.0 * h.dot(r);
         let mut inertia = Mat3::zeros();
         for col in 0..3 {
             for row in 0..=col {
-                let rotated = e.column(row).dot(&ie.column(col));
-                let mut v = rotated - m * r[row] * r[col] - h[row] * r[col] - r[row] * h[col];
+                let v = e.column(row).dot(&ie.column(col));
+                inertia[(row, col)] = v;
+                inertia[(col, row)] = v;
+            }
+        }
+        SpatialInertia {
+            mass_kg: self.mass_kg,
+            first_moment_kgm: e.tr_mul(&self.first_moment_kgm),
+            inertia_origin_kgm2: inertia,
+        }
+        .translated_to_parent(&x.trans)
+    }
+
+    /// The parallel-axis part of [`Self::transformed_to_parent`]: this inertia, with axes
+    /// already parallel to A's (h', Ī'), moved to A's origin, B's origin being at `r` in A.
+    #[inline(always)]
+    pub(crate) fn translated_to_parent(&self, r: &Vec3) -> SpatialInertia {
+        let (h, m) = (&self.first_moment_kgm, self.mass_kg);
+        let diagonal = m * r.dot(r) + 2.0 * h.dot(r);
+        let mut inertia = self.inertia_origin_kgm2;
+        for col in 0..3 {
+            for row in 0..=col {
+                let mut v =
+                    inertia[(row, col)] - m * r[row] * r[col] - h[row] * r[col] - r[row] * h[col];
                 if row == col {
                     v += diagonal;
                 }

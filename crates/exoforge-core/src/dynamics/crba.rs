@@ -1,5 +1,6 @@
 //! Composite-rigid-body algorithm for the joint-space mass matrix H(q) (RBDA Table 6.2).
 
+use super::axis_transform::{inertia_to_parent, inv_apply_force};
 use crate::model::Model;
 use crate::workspace::Workspace;
 use nalgebra::DMatrix;
@@ -47,17 +48,16 @@ pub fn crba_on_transforms<'w>(model: &Model, ws: &'w mut Workspace) -> &'w DMatr
         }
         h[j + j * n] += joint.armature;
         if let Some(p) = body.parent {
-            let x = &ws.x_parent[j];
+            let (x, axis) = (&ws.x_parent[j], body.axis_rotation);
             for c in j..n {
                 if frames[c] == j {
-                    columns[c] = x.inv_apply_force(&columns[c]);
+                    columns[c] = inv_apply_force(axis, x, &columns[c]);
                     frames[c] = p;
                 }
             }
-            let c = ws.composite[j].transformed_to_parent(x);
+            let c = inertia_to_parent(axis, x, &ws.composite[j]);
             ws.composite[p] += c;
         }
     }
     &ws.mass_matrix
 }
-

@@ -3,6 +3,7 @@
 //! Free functions over `(&Model, &mut Workspace, inputs)`, one file each; results are returned
 //! as borrows of workspace buffers, so nothing allocates per call.
 
+mod axis_transform;
 mod crba;
 mod energy;
 mod forward;

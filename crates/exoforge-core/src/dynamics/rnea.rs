@@ -1,6 +1,7 @@
 //! Recursive Newton–Euler inverse dynamics (RBDA Table 5.1, with the fictitious base
 //! acceleration a₀ = −g for gravity, §5.3).
 
+use super::axis_transform::{apply_motion, inv_apply_force};
 use super::planar::rnea_planar;
 use crate::kinematics::forward_kinematics;
 use crate::model::{BodyId, JointKind, Model};
@@ -106,13 +107,14 @@ pub(crate) fn rnea_impl<'w>(
         };
         let s = body.joint.motion_subspace();
         let a_parent = body.parent.map_or(gravity_accel, |p| ws.acceleration[p]);
-        let mut a = x.apply_motion(&a_parent);
+        let axis = body.axis_rotation;
+        let mut a = apply_motion(axis, &x, &a_parent);
         let inertia = &body.inertia;
         let mut f;
         if let Some(qd) = qd {
             let vj = s * qd[i];
             let v = match body.parent {
-                Some(p) => x.apply_motion(&ws.velocity[p]) + vj,
+                Some(p) => apply_motion(axis, &x, &ws.velocity[p]) + vj,
                 None => vj,
             };
             // v × vj for vj = S q̇: (ω × ωj, v × ωj) for revolute, (0, ω × vj) for prismatic.
@@ -146,7 +148,7 @@ pub(crate) fn rnea_impl<'w>(
         let armature = qdd.map_or(0.0, |qdd| body.joint.armature * qdd[i]);
         ws.tau[i] = body.joint.project_force(&f) + armature;
         if let Some(p) = body.parent {
-            let fp = ws.x_parent[i].inv_apply_force(&f);
+            let fp = inv_apply_force(body.axis_rotation, &ws.x_parent[i], &f);
             ws.force[p] += fp;
         }
     }
