@@ -17,6 +17,7 @@ pub mod kinematics;
 pub mod model;
 pub mod motion;
 pub mod paper;
+mod planar_model;
 pub mod population;
 pub mod sizing;
 pub mod spatial;

@@ -9,7 +9,7 @@
 //! Body frames follow URDF and Featherstone: the frame of body i coincides with the joint frame
 //! after the joint motion, so ⁱX_λ(q) = X_J(qᵢ) · X_tree,ᵢ.
 
-use crate::dynamics::planar::PlanarBody;
+use crate::planar_model::PlanarBody;
 use crate::spatial::{axis_angle, Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
 use serde::Serialize;
 use thiserror::Error;
@@ -462,7 +462,16 @@ impl ModelBuilder {
                 .model
                 .bodies
                 .iter()
-                .map(PlanarBody::from_body)
+                .map(|b| {
+                    PlanarBody::new(
+                        b.parent,
+                        &b.placement,
+                        b.joint.kind == JointKind::Revolute,
+                        &b.joint.axis,
+                        &b.inertia,
+                        b.joint.armature,
+                    )
+                })
                 .collect();
         }
         self.model

@@ -3,8 +3,8 @@
 //! A [`Workspace`] is created once per [`Model`] and passed by `&mut` to every call, so that
 //! evaluating a gait cycle, or a million people, allocates nothing per sample.
 
-use crate::dynamics::planar::PlanarBuffers;
 use crate::model::Model;
+use crate::planar_model::PlanarBuffers;
 use crate::spatial::{Force, Motion, SpatialInertia, Transform};
 use nalgebra::DMatrix;
 
@@ -24,6 +24,8 @@ pub struct Workspace {
     /// each is currently expressed in.
     pub(crate) column_force: Vec<Force>,
     pub(crate) column_frame: Vec<usize>,
+    /// Per root body: Σ over its children c of Sᵀ ᶜXᵀ I^c_c ᶜX S (the CRBA's H_rr share).
+    pub(crate) root_diagonal: Vec<f64>,
     pub(crate) tau: Vec<f64>,
     pub(crate) qdd: Vec<f64>,
     pub(crate) mass_matrix: DMatrix<f64>,
@@ -43,6 +45,7 @@ impl Workspace {
             composite: vec![SpatialInertia::zero(); n],
             column_force: vec![Force::zero(); n],
             column_frame: vec![0; n],
+            root_diagonal: vec![0.0; n],
             tau: vec![0.0; n],
             qdd: vec![0.0; n],
             mass_matrix: DMatrix::zeros(n, n),

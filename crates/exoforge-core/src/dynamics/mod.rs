@@ -7,7 +7,7 @@ mod axis_transform;
 mod crba;
 mod energy;
 mod forward;
-pub(crate) mod planar;
+mod planar;
 mod rnea;
 
 pub use crba::{crba, crba_on_transforms};
