@@ -102,7 +102,8 @@ def time_ns(stmt, model, number, repeat):
 
 
 def criterion_median_ns(directory, bench_id):
-    path = os.path.join(directory, *bench_id.split("/"), "new", "estimates.json")
+    """Criterion's median of `bench_id` (its directory replaces "/" by "_")."""
+    path = os.path.join(directory, bench_id.replace("/", "_"), "new", "estimates.json")
     try:
         with open(path, encoding="utf-8") as f:
             return json.load(f)["median"]["point_estimate"]
