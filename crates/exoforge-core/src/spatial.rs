@@ -316,21 +316,50 @@ impl SpatialInertia {
     ///
     /// With h' = Eᵀh and Ī' = EᵀĪE: h_A = h' + m r and
     /// Ī_A = Ī' + m(r·r 1 − r rᵀ) + 2(h'·r) 1 − h' rᵀ − r h'ᵀ (parallel-axis theorem
-    /// written without dividing by m, so massless bodies pass through).
-    #[inline]
+    /// written without dividing by m, so massless bodies pass through). Ī_A is symmetric, so
+    /// only its upper triangle is computed (Ī E, then six entries of Eᵀ(Ī E)).
+    #[inline(always)]
     pub fn transformed_to_parent(&self, x: &Transform) -> SpatialInertia {
-        let r = &x.trans;
-        let h = x.rot.tr_mul(&self.first_moment_kgm);
-        let inertia_rot = x.rot.transpose() * self.inertia_origin_kgm2 * x.rot;
-        let hr = h * r.transpose();
+        let e = &x.rot;
+        let ie = self.inertia_origin_kgm2 * e;
+        let mut inertia = Mat3::zeros();
+        for col in 0..3 {
+            for row in 0..=col {
+                let v = e.column(row).dot(&ie.column(col));
+                inertia[(row, col)] = v;
+                inertia[(col, row)] = v;
+            }
+        }
         SpatialInertia {
             mass_kg: self.mass_kg,
-            first_moment_kgm: h + r * self.mass_kg,
-            inertia_origin_kgm2: inertia_rot
-                + point_mass_inertia(self.mass_kg, r)
-                + Mat3::identity() * (2.0 * h.dot(r))
-                - hr
-                - hr.transpose(),
+            first_moment_kgm: e.tr_mul(&self.first_moment_kgm),
+            inertia_origin_kgm2: inertia,
+        }
+        .translated_to_parent(&x.trans)
+    }
+
+    /// The parallel-axis part of [`Self::transformed_to_parent`]: this inertia, with axes
+    /// already parallel to A's (h', Ī'), moved to A's origin, B's origin being at `r` in A.
+    #[inline(always)]
+    pub(crate) fn translated_to_parent(&self, r: &Vec3) -> SpatialInertia {
+        let (h, m) = (&self.first_moment_kgm, self.mass_kg);
+        let diagonal = m * r.dot(r) + 2.0 * h.dot(r);
+        let mut inertia = self.inertia_origin_kgm2;
+        for col in 0..3 {
+            for row in 0..=col {
+                let mut v =
+                    inertia[(row, col)] - m * r[row] * r[col] - h[row] * r[col] - r[row] * h[col];
+                if row == col {
+                    v += diagonal;
+                }
+                inertia[(row, col)] = v;
+                inertia[(col, row)] = v;
+            }
+        }
+        SpatialInertia {
+            mass_kg: m,
+            first_moment_kgm: h + r * m,
+            inertia_origin_kgm2: inertia,
         }
     }
 }

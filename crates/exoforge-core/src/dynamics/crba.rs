@@ -1,5 +1,6 @@
 //! Composite-rigid-body algorithm for the joint-space mass matrix H(q) (RBDA Table 6.2).
 
+use super::axis_transform::{apply_motion, inertia_to_parent, inv_apply_force};
 use crate::model::Model;
 use crate::workspace::Workspace;
 use nalgebra::DMatrix;
@@ -19,29 +20,65 @@ pub fn crba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w DMatrix<
 /// [`crba`] on the joint transforms ⁱX_λ(q) already in the workspace — as the RNEA leaves them
 /// at the same q (no external forces): one set of transforms and sin/cos per forward dynamics
 /// instead of two (the control simulation's reduced dynamics).
+///
+/// One pass from the leaves inward (Pinocchio's order): at body j, I^c_j is complete, so its
+/// column Fⱼ = I^c_j Sⱼ starts; every column then in frame j (j's and its descendants') gives
+/// Hⱼc = Sⱼᵀ F_c, and all of them move to the parent together (F_c ← ʲX_λᵀ F_c, independent
+/// transforms by the same matrix) with I^c_j. Into a root p the columns are not moved: with
+/// u = ʲX_p S_p (S_p seen from j), H_pc = Sₚᵀ ʲX_pᵀ F_c = u·F_c and p's share of j's composite
+/// is Sₚᵀ ʲX_pᵀ I^c_j ʲX_p Sₚ = u·(I^c_j u) — one motion transform instead of a force transform
+/// per column and an inertia transform.
 pub fn crba_on_transforms<'w>(model: &Model, ws: &'w mut Workspace) -> &'w DMatrix<f64> {
     let n = model.dof();
-    for (i, body) in model.bodies.iter().enumerate() {
-        ws.composite[i] = body.inertia;
+    for (composite, body) in ws.composite.iter_mut().zip(&model.bodies) {
+        *composite = body.inertia;
     }
-    for i in (0..n).rev() {
-        if let Some(p) = model.bodies[i].parent {
-            let c = ws.composite[i].transformed_to_parent(&ws.x_parent[i]);
-            ws.composite[p] += c;
+    ws.root_diagonal.fill(0.0);
+    // Column-major n×n: entry (i, j) at i + j·n.
+    let h = ws.mass_matrix.as_mut_slice();
+    h.fill(0.0);
+    let (columns, frames) = (&mut ws.column_force, &mut ws.column_frame);
+    for j in (0..n).rev() {
+        let body = &model.bodies[j];
+        let joint = &body.joint;
+        let f = ws.composite[j].mul_motion(&joint.motion_subspace());
+        let Some(p) = body.parent else {
+            // A root: its descendants' columns and composites are in already.
+            frames[j] = usize::MAX;
+            h[j + j * n] = joint.project_force(&f) + ws.root_diagonal[j] + joint.armature;
+            continue;
+        };
+        columns[j] = f;
+        frames[j] = j;
+        for c in j..n {
+            if frames[c] == j {
+                let hjc = joint.project_force(&columns[c]);
+                h[j + c * n] = hjc;
+                h[c + j * n] = hjc;
+            }
         }
-    }
-    ws.mass_matrix.fill(0.0);
-    for i in 0..n {
-        let body = &model.bodies[i];
-        let mut f = ws.composite[i].mul_motion(&body.joint.motion_subspace());
-        ws.mass_matrix[(i, i)] = body.joint.motion_subspace().dot(&f) + body.joint.armature;
-        let mut j = i;
-        while let Some(p) = model.bodies[j].parent {
-            f = ws.x_parent[j].inv_apply_force(&f);
-            j = p;
-            let hij = model.bodies[j].joint.motion_subspace().dot(&f);
-            ws.mass_matrix[(i, j)] = hij;
-            ws.mass_matrix[(j, i)] = hij;
+        h[j + j * n] += joint.armature;
+        let (x, axis) = (&ws.x_parent[j], body.axis_rotation);
+        if model.bodies[p].parent.is_none() {
+            let u = apply_motion(axis, x, &model.bodies[p].joint.motion_subspace());
+            for c in j..n {
+                if frames[c] == j {
+                    let hpc = u.dot(&columns[c]);
+                    h[p + c * n] = hpc;
+                    h[c + p * n] = hpc;
+                    frames[c] = usize::MAX;
+                }
+            }
+            ws.root_diagonal[p] += u.dot(&ws.composite[j].mul_motion(&u));
+        } else {
+            for c in j..n {
+                if frames[c] == j {
+                    columns[c] = inv_apply_force(axis, x, &columns[c]);
+                    frames[c] = p;
+                }
+            }
+            let c = inertia_to_parent(axis, x, &ws.composite[j]);
+            ws.composite[p] += c;
         }
     }
     &ws.mass_matrix

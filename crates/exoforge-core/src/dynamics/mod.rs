@@ -3,10 +3,11 @@
 //! Free functions over `(&Model, &mut Workspace, inputs)`, one file each; results are returned
 //! as borrows of workspace buffers, so nothing allocates per call.
 
+mod axis_transform;
 mod crba;
 mod energy;
 mod forward;
-pub(crate) mod planar;
+mod planar;
 mod rnea;
 
 pub use crba::{crba, crba_on_transforms};
