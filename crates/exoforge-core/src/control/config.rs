@@ -36,48 +36,71 @@ fn one() -> f64 {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControlConfig {
+    /// Scenario name (reports only).
     #[serde(default)]
     pub name: String,
+    /// Gravity acceleration in the world frame (m/s²), each component within ±100.
     pub gravity_mps2: [f64; 3],
+    /// The `[control]` table: rate, mode and controller-wide settings.
     pub control: ControlSection,
+    /// The `[[body]]` tables: the kinematic tree, parents first.
     #[serde(rename = "body")]
     pub bodies: Vec<BodyConfig>,
+    /// The `[[dependent]]` tables: joints driven as linear functions of independent joints.
     #[serde(default, rename = "dependent")]
     pub dependents: Vec<DependentConfig>,
+    /// The `[[load]]` tables: rigid masses welded to bodies.
     #[serde(default, rename = "load")]
     pub loads: Vec<LoadConfig>,
+    /// The `[limb]` table: the human limb strapped to the exoskeleton, if any.
     pub limb: Option<LimbConfig>,
+    /// The `[actuator.NAME]` tables: actuator types, referenced by `[joint.NAME].actuator`.
     #[serde(rename = "actuator")]
     pub actuators: BTreeMap<String, ActuatorConfig>,
+    /// The `[joint.NAME]` tables: the actuated joints and their controller gains.
     #[serde(rename = "joint")]
     pub joints: BTreeMap<String, JointConfig>,
+    /// The `[[experiment]]` tables: cycloid position experiments.
     #[serde(default, rename = "experiment")]
     pub experiments: Vec<ExperimentConfig>,
+    /// The `[bandwidth]` table: the PRBS bandwidth experiment, if any.
     pub bandwidth: Option<BandwidthConfig>,
+    /// The `[gravity_check]` table: static poses held to check the gravity compensation, if any.
     pub gravity_check: Option<GravityCheckConfig>,
+    /// The `[weight_support]` table: the spring linkage of Fig. 4, if any.
     pub weight_support: Option<WeightSupportConfig>,
     /// Target bandwidths of `exoforge control fit` (Table III).
     pub fit: Option<FitConfig>,
+    /// The `[[fault]]` tables: faults injected during a run.
     #[serde(default, rename = "fault")]
     pub faults: Vec<FaultConfig>,
 }
 
+/// The `[control]` table: settings shared by every joint controller.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControlSection {
+    /// Controller sample rate (Hz), 100–10⁵; default 1000.
     #[serde(rename = "rate_Hz", default = "default_rate")]
     pub rate_hz: f64,
+    /// Control law: impedance, zero impedance or torque ([`Mode`]).
     pub mode: Mode,
+    /// Cut-off of the filtered derivative that estimates joint velocity (Hz); default 10.
     #[serde(rename = "velocity_filter_Hz", default = "default_velocity_filter")]
     pub velocity_filter_hz: f64,
+    /// Add the model gravity torque G_r(q) to the torque reference; default true.
     #[serde(default = "default_true")]
     pub gravity_compensation: bool,
+    /// Factor on the gravity compensation (1 = the exact model); default 1.
     #[serde(default = "one")]
     pub gravity_compensation_scale: f64,
+    /// Safety trip when the controller gives no heartbeat for this long (s); default 5 ms.
     #[serde(default = "default_watchdog")]
     pub watchdog_timeout_s: f64,
+    /// Standard deviation of white noise on each measured torque (N·m), 0–10; default 0.
     #[serde(rename = "torque_noise_Nm", default)]
     pub torque_noise_nm: f64,
+    /// Seed of the torque-noise generator.
     #[serde(default)]
     pub noise_seed: u64,
     /// Simulate K ≥ k_spring anyway.
@@ -105,9 +128,11 @@ fn default_watchdog() -> f64 {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BodyConfig {
+    /// Body name (unique; referenced by children, loads and limb segments).
     pub name: String,
     /// "world" or the name of an earlier body.
     pub parent: String,
+    /// Name of the revolute joint to the parent (referenced by `[joint.NAME]`).
     pub joint: String,
     /// Joint axis in the body frame (normalised).
     pub axis: [f64; 3],
@@ -117,7 +142,9 @@ pub struct BodyConfig {
     /// Joint frame orientation relative to the parent, roll-pitch-yaw (rad).
     #[serde(default)]
     pub origin_rpy_rad: [f64; 3],
+    /// Body mass (kg), 0–200.
     pub mass_kg: f64,
+    /// Centre of mass in the body frame (m).
     #[serde(default)]
     pub com_m: [f64; 3],
     /// Moments of inertia about the CoM along the body axes (kg·m²).
@@ -126,6 +153,8 @@ pub struct BodyConfig {
     /// Products of inertia (xy, xz, yz) about the CoM (kg·m²).
     #[serde(default)]
     pub inertia_products_kgm2: [f64; 3],
+    /// Armature inertia added to the joint (kg·m²), 0–100; a stiff drive's reflected rotor inertia
+    /// is added on top.
     #[serde(default)]
     pub armature_kgm2: f64,
     /// Viscous damping of the joint (N·m·s/rad).
@@ -133,16 +162,20 @@ pub struct BodyConfig {
     pub damping_nms_per_rad: f64,
     /// Allowed range of the joint (rad): the safety layer's range limit.
     pub range_rad: Option<[f64; 2]>,
+    /// Angle of the joint at the start of every run (rad).
     #[serde(default)]
     pub initial_rad: f64,
 }
 
+/// A dependent joint: q_dep = Σ coefficient·q_indep + offset ([`DependentJoint`]).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DependentConfig {
+    /// Name of the dependent joint (a joint of the `[[body]]` tables).
     pub joint: String,
     /// Independent joint name → coefficient.
     pub terms: BTreeMap<String, f64>,
+    /// Constant offset of the dependent joint angle (rad); default 0.
     #[serde(default)]
     pub offset_rad: f64,
 }
@@ -151,11 +184,16 @@ pub struct DependentConfig {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadConfig {
+    /// Load name (reports only).
     pub name: String,
+    /// Name of the body the load is welded to.
     pub body: String,
+    /// Load mass (kg), 0–200.
     pub mass_kg: f64,
+    /// Centre of mass in the body frame (m).
     #[serde(default)]
     pub com_m: [f64; 3],
+    /// Principal moments of inertia about the CoM along the body axes (kg·m²).
     #[serde(default)]
     pub inertia_kgm2: [f64; 3],
 }
@@ -164,12 +202,16 @@ pub struct LoadConfig {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LimbConfig {
+    /// "male"/"m" or "female"/"f".
     pub sex: String,
+    /// Stature of the subject (m), 0.5–2.5.
     pub stature_m: f64,
+    /// Body mass of the subject (kg), 10–300.
     pub mass_kg: f64,
     /// "dempster" or "de-leva".
     #[serde(default = "default_bsp")]
     pub bsp: String,
+    /// The `[[limb.segment]]` tables: which body each limb segment is attached to.
     #[serde(rename = "segment")]
     pub segments: Vec<LimbSegmentConfig>,
 }
@@ -178,11 +220,13 @@ fn default_bsp() -> String {
     "dempster".into()
 }
 
+/// A limb segment attached to an exoskeleton body; its mass and inertia come from the table.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LimbSegmentConfig {
     /// upper_arm, forearm, hand, thigh, shank or foot.
     pub segment: String,
+    /// Name of the exoskeleton body the segment moves with.
     pub body: String,
     /// The segment's proximal joint in body coordinates (m).
     #[serde(default)]
@@ -191,18 +235,25 @@ pub struct LimbSegmentConfig {
     pub direction: [f64; 3],
 }
 
+/// The drive of an actuator type.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum ActuatorKind {
+    /// Hydraulic series-elastic actuator: servo valve, rotary hydraulic motor, spring.
     HydraulicSea,
+    /// Electric series-elastic actuator: geared motor with current loop, spring.
     ElectricSea,
+    /// Stiff electric drive without spring or torque sensor: the command is the torque reference.
     Stiff,
 }
 
+/// Flow characteristic of the servo valve ([`Orifice`]).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum OrificeConfig {
+    /// Turbulent orifice flow, Q = Q_r x_v √((p_s − sgn(x_v) p)/p_s).
     SquareRoot,
+    /// Linear flow, Q = Q_r x_v (the linearisation about p = 0).
     Linear,
 }
 
@@ -210,87 +261,130 @@ pub enum OrificeConfig {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorConfig {
+    /// Which drive this type is; decides which keys are required.
     pub kind: ActuatorKind,
+    /// Transport delay t_d of the command (s), 0–[`MAX_DELAY_S`]; default 0.
     #[serde(default)]
     pub delay_s: f64,
     // Spring (SEA).
+    /// Spring stiffness of an SEA (N·m/rad), 1–10⁵; required for SEA kinds.
     #[serde(rename = "spring_stiffness_Nm_per_rad")]
     pub spring_stiffness_nm_per_rad: Option<f64>,
+    /// Viscous damping of the SEA spring (N·m·s/rad), 0–100; default 0.
     #[serde(rename = "spring_damping_Nms_per_rad", default)]
     pub spring_damping_nms_per_rad: f64,
+    /// Deflection encoder counts per revolution, 0–10⁹; 0 = ideal (no quantisation).
     #[serde(default)]
     pub deflection_encoder_counts_per_rev: f64,
     // Hydraulic.
+    /// Hydraulic motor inertia (kg·m²), 1e-7–1; required for `hydraulic_sea`.
     pub motor_inertia_kgm2: Option<f64>,
+    /// Hydraulic motor viscous damping (N·m·s/rad), 0–100; default 0.
     #[serde(rename = "motor_damping_Nms_per_rad")]
     pub motor_damping_nms_per_rad: Option<f64>,
+    /// Servo-valve bandwidth (Hz), 1–2000; required for `hydraulic_sea`.
     #[serde(rename = "valve_bandwidth_Hz")]
     pub valve_bandwidth_hz: Option<f64>,
+    /// Servo-valve damping ratio, 0.05–5; default 0.7.
     pub valve_damping_ratio: Option<f64>,
+    /// Valve command for full spool opening (V), 0.01–100; default 10.
     #[serde(rename = "valve_full_scale_V")]
     pub valve_full_scale_v: Option<f64>,
+    /// Rated valve flow Q_r at full opening (m³/s), 1e-7–1e-2; required for `hydraulic_sea`.
     pub valve_rated_flow_m3_per_s: Option<f64>,
     /// Spool overlap as a fraction of the stroke (a deadband of the flow), 0–0.5.
     pub valve_overlap: Option<f64>,
+    /// Valve flow characteristic; default square root.
     pub orifice: Option<OrificeConfig>,
+    /// Supply pressure p_s (Pa), 1e5–5e7; required for `hydraulic_sea`.
     #[serde(rename = "supply_pressure_Pa")]
     pub supply_pressure_pa: Option<f64>,
+    /// Highest load pressure (Pa), 1e5–p_s; default p_s.
     #[serde(rename = "max_pressure_Pa")]
     pub max_pressure_pa: Option<f64>,
+    /// Hydraulic motor displacement D (m³/rad), 1e-8–1e-3; required for `hydraulic_sea`.
     pub displacement_m3_per_rad: Option<f64>,
+    /// Effective bulk modulus of the oil (Pa), 1e7–2.5e9; required for `hydraulic_sea`.
     #[serde(rename = "bulk_modulus_Pa")]
     pub bulk_modulus_pa: Option<f64>,
+    /// Oil volume under compression (m³), 1e-7–0.1; required for `hydraulic_sea`.
     pub volume_m3: Option<f64>,
+    /// Leakage coefficient (m³/s per Pa), 0–1e-9; default 0.
     #[serde(rename = "leakage_m3_per_s_per_Pa")]
     pub leakage_m3_per_s_per_pa: Option<f64>,
     // Electric.
+    /// Gearbox ratio n, 1–1000; required for electric kinds.
     pub gear_ratio: Option<f64>,
+    /// Rotor inertia at the motor (kg·m²), 1e-9–1e-2; reflected to the output as n² times this.
     pub rotor_inertia_kgm2: Option<f64>,
+    /// Motor torque constant (N·m/A), 1e-4–10; required for electric kinds.
     #[serde(rename = "torque_constant_Nm_per_A")]
     pub torque_constant_nm_per_a: Option<f64>,
+    /// Current limit (A), 0.01–500; the output torque limit is k_t·I_max·n·η.
     #[serde(rename = "current_limit_A")]
     pub current_limit_a: Option<f64>,
+    /// Gearbox efficiency η, 0.01–1; default 1.
     pub gear_efficiency: Option<f64>,
+    /// Current-loop bandwidth (Hz), 1–2·10⁴; required for electric kinds.
     #[serde(rename = "current_loop_bandwidth_Hz")]
     pub current_loop_bandwidth_hz: Option<f64>,
+    /// Viscous friction at the output (N·m·s/rad), 0–100; default 0.
     #[serde(rename = "viscous_friction_Nms_per_rad")]
     pub viscous_friction_nms_per_rad: Option<f64>,
+    /// Coulomb friction at the output (N·m), 0–100; default 0.
     #[serde(rename = "coulomb_friction_Nm")]
     pub coulomb_friction_nm: Option<f64>,
+    /// Velocity scale of the smoothed Coulomb friction (rad/s), 1e-3–100; default 0.05.
     pub friction_smoothing_rad_per_s: Option<f64>,
+    /// The `[actuator.NAME.torque_controller]` table: required for an SEA, refused for a stiff
+    /// drive.
     pub torque_controller: Option<TorqueControllerConfig>,
 }
 
+/// The plant model of the Smith predictor.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(untagged)]
 pub enum EstimatedPlantConfig {
     /// "linearised": the actuator's own blocked-output linear model.
     Named(String),
+    /// A transfer function in descending powers of s (torque per command unit).
     TransferFunction {
+        /// Numerator coefficients, highest power first.
         numerator: Vec<f64>,
+        /// Denominator coefficients, highest power first.
         denominator: Vec<f64>,
     },
 }
 
+/// The lead-lag torque controller with optional Smith predictor ([`LeadLagParams`], eq. (12) of
+/// Otten et al. (2015)).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TorqueControllerConfig {
     /// k_i·k in command units per N·m (V/N·m for a valve).
     #[serde(rename = "gain_per_Nm")]
     pub gain_per_nm: f64,
+    /// Lag time constant T_i (s), 1e-5–10.
     pub lag_time_constant_s: f64,
+    /// Lead time constant T (s), 1e-5–10.
     pub lead_time_constant_s: f64,
+    /// Lead ratio α, 0 < α < 1.
     pub lead_alpha: f64,
+    /// Use a Smith predictor for the transport delay; default true.
     #[serde(default = "default_true")]
     pub smith_predictor: bool,
     /// Defaults to the actuator's delay.
     pub estimated_delay_s: Option<f64>,
+    /// Cut-off of the Smith predictor's disturbance filter (Hz), up to half the sample rate;
+    /// default 100.
     #[serde(
         rename = "disturbance_filter_Hz",
         default = "default_disturbance_filter"
     )]
     pub disturbance_filter_hz: f64,
+    /// Plant model of the Smith predictor; default "linearised".
     pub estimated_plant: Option<EstimatedPlantConfig>,
+    /// Factor on the predictor's plant output (model-error studies), 0.1–10; default 1.
     #[serde(default = "one")]
     pub estimated_plant_gain_scale: f64,
 }
@@ -303,19 +397,28 @@ fn default_disturbance_filter() -> f64 {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointConfig {
+    /// Name of the actuator type (`[actuator.NAME]`).
     pub actuator: String,
+    /// Virtual stiffness K of the impedance law (N·m/rad), 0–10⁵; below the spring stiffness unless
+    /// `allow_nonpassive_gains`.
     #[serde(rename = "stiffness_Nm_per_rad", default)]
     pub stiffness_nm_per_rad: f64,
+    /// Virtual damping D of the impedance law (N·m·s/rad), 0–10³.
     #[serde(rename = "damping_Nms_per_rad", default)]
     pub damping_nms_per_rad: f64,
+    /// Joint encoder counts per revolution, 0–10⁹; 0 = ideal (no quantisation).
     #[serde(default)]
     pub joint_encoder_counts_per_rev: f64,
+    /// Safety trip when |τ_meas| exceeds this (N·m).
     #[serde(rename = "max_torque_Nm")]
     pub max_torque_nm: Option<f64>,
+    /// Safety trip when |τ_meas · q̇| exceeds this (W).
     #[serde(rename = "max_power_W")]
     pub max_power_w: Option<f64>,
+    /// Jam trip: |τ_ref − τ_meas| above this (N·m) for longer than `jam_time_s`.
     #[serde(rename = "jam_torque_error_Nm")]
     pub jam_torque_error_nm: Option<f64>,
+    /// Duration of the torque error that counts as a jam (s), 0–60; default 0.25.
     #[serde(default = "default_jam_time")]
     pub jam_time_s: f64,
 }
@@ -328,28 +431,42 @@ fn default_jam_time() -> f64 {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExperimentConfig {
+    /// Experiment name (reports, file names).
     pub name: String,
+    /// Rest before the first move (s), 0–60; default 1.
     #[serde(default = "one")]
     pub settle_s: f64,
+    /// Hold after each ramp (s), up to 60.
     pub hold_s: f64,
+    /// Amplitude of each joint's move (rad), by actuated joint name; 0 skips the joint.
     pub amplitude_rad: BTreeMap<String, f64>,
+    /// Duration of each joint's cycloidal ramp (s), 0.01–60, by actuated joint name; required for
+    /// every joint in `amplitude_rad`.
     pub ramp_period_s: BTreeMap<String, f64>,
 }
 
+/// The PRBS torque-bandwidth experiment of one joint ([`super::ident`]).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BandwidthConfig {
+    /// Name of the actuated joint tested.
     pub joint: String,
+    /// PRBS register order (period 2^order − 1 samples); default 14.
     #[serde(default = "default_prbs_order")]
     pub prbs_order: u32,
+    /// Periods recorded and averaged, 1–100; default 5.
     #[serde(default = "default_periods")]
     pub periods: usize,
+    /// Periods run first and discarded; default 1.
     #[serde(default = "default_transient")]
     pub transient_periods: usize,
+    /// PRBS amplitudes, one run each (N·m).
     #[serde(rename = "amplitudes_Nm")]
     pub amplitudes_nm: Vec<f64>,
+    /// Highest frequency kept in the estimate (Hz); default half the sample rate.
     #[serde(rename = "max_frequency_Hz")]
     pub max_frequency_hz: Option<f64>,
+    /// Standard deviation of white noise on the measured torque in the bandwidth runs (N·m), 0–10.
     #[serde(rename = "torque_noise_Nm", default)]
     pub torque_noise_nm: f64,
 }
@@ -364,11 +481,13 @@ fn default_transient() -> usize {
     1
 }
 
+/// Static poses held to check the gravity compensation.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GravityCheckConfig {
     /// Poses, each a map joint → angle (rad); joints not given stay at their initial angle.
     pub poses: Vec<BTreeMap<String, f64>>,
+    /// How long each pose is held (s), up to 60.
     pub hold_s: f64,
 }
 
@@ -379,6 +498,7 @@ pub struct FitConfig {
     /// Where the targets come from (cited in the report).
     #[serde(default)]
     pub source: String,
+    /// The target bandwidths to fit.
     pub targets: Vec<super::fit::BandwidthTarget>,
 }
 
@@ -410,15 +530,21 @@ pub struct WeightSupportConfig {
 /// The weight support as built: the linkage, its r₁ range and the force it carries.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct WeightSupportPlan {
+    /// a: spring anchor above the Link-1 pivot (m).
     pub anchor_height_m: f64,
+    /// r₂: Link 1 from the pivot to the endpoint (m).
     pub link_length_m: f64,
+    /// k of the zero-length spring (N/m).
     pub spring_stiffness_n_per_m: f64,
+    /// r₁ as built (m): given, or chosen for the carried mass.
     pub attachment_m: f64,
+    /// [r₁,min, r₁,max] of the spindle drive (m).
     pub attachment_range_m: [f64; 2],
     /// F_g = k a r₁ / r₂ (N).
     pub force_n: f64,
     /// F_g at r₁,min and r₁,max (N).
     pub force_range_n: [f64; 2],
+    /// Where the force acts: "world" or a body name.
     pub body: String,
 }
 
@@ -502,25 +628,34 @@ impl WeightSupportPlan {
     }
 }
 
+/// A fault to inject.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum FaultKind {
+    /// The motor side of a joint locks.
     MotorSeizure,
+    /// The controller stops updating its outputs (a hung real-time task).
     ControllerStall,
 }
 
+/// A fault injected at a given time of every run ([`Fault`]).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FaultConfig {
+    /// Which fault.
     pub kind: FaultKind,
+    /// Name of the seized joint (required for `motor_seizure`).
     pub joint: Option<String>,
+    /// Time of the fault from the start of the run (s), 0–3600.
     pub at_s: f64,
 }
 
 /// A named cycloid experiment.
 #[derive(Clone, Debug)]
 pub struct Experiment {
+    /// Experiment name.
     pub name: String,
+    /// The position references of every actuated joint.
     pub schedule: CycloidSchedule,
 }
 
@@ -529,19 +664,26 @@ pub struct Experiment {
 pub struct BandwidthPlan {
     /// Index of the actuated joint.
     pub joint: usize,
+    /// PRBS order, periods and frequency range.
     pub settings: PrbsSettings,
+    /// PRBS amplitudes, one run each (N·m).
     pub amplitudes_nm: Vec<f64>,
+    /// Standard deviation of white noise on the measured torque (N·m).
     pub noise_nm: f64,
 }
 
 /// Everything built from a [`ControlConfig`].
 #[derive(Clone, Debug)]
 pub struct Scenario {
+    /// Scenario name.
     pub name: String,
+    /// The validated simulator.
     pub simulator: Simulator,
     /// Initial angles of the independent coordinates.
     pub initial_rad: Vec<f64>,
+    /// The cycloid experiments, in file order.
     pub experiments: Vec<Experiment>,
+    /// The bandwidth experiment, if the file has one.
     pub bandwidth: Option<BandwidthPlan>,
     /// Poses (independent coordinates) of the gravity check and its hold time.
     pub gravity_check: Option<(Vec<Vec<f64>>, f64)>,
@@ -554,10 +696,15 @@ pub struct Scenario {
 /// A run of one experiment.
 #[derive(Clone, Debug)]
 pub struct ExperimentRun {
+    /// Experiment name.
     pub name: String,
+    /// The recorded signals.
     pub log: SimulationLog,
+    /// How the run ended (a safety trip, if any).
     pub outcome: RunOutcome,
+    /// Tracking metrics of each move.
     pub moves: Vec<MoveMetrics>,
+    /// Tracking metrics of each actuated joint (Table V rows).
     pub metrics: Vec<JointMetrics>,
 }
 
