@@ -110,23 +110,30 @@ impl PaperBspTable {
 /// One sex column of a paper table, as printed (fractions; lengths as "relative to height").
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PaperCoefficients {
+    /// Thigh mass / body mass.
     pub thigh_mass_fraction: f64,
+    /// Shank ("lower leg") mass / body mass.
     pub shank_mass_fraction: f64,
     /// True if the shank mass fraction is not printed but derived ("Knee" − "Thigh", Table 4).
     pub shank_mass_fraction_derived: bool,
     /// The "Knee" row (thigh + shank), used for m4.
     pub knee_mass_fraction: f64,
+    /// Foot mass / body mass.
     pub foot_mass_fraction: f64,
     /// "Centre of mass / segment length" (the torque equations never use them: they put every
     /// CoM at mid-segment).
     pub thigh_com_fraction: Option<f64>,
+    /// Shank "centre of mass / segment length", if printed.
     pub shank_com_fraction: Option<f64>,
+    /// Foot "centre of mass / segment length", if printed.
     pub foot_com_fraction: Option<f64>,
     /// "Length relative to height" as printed (Table 5: absolute lengths in m).
     pub thigh_length_coef: f64,
+    /// Shank "length relative to height" (Table 4: the fill-in [`TABLE4_SHANK_LENGTH_FILL_IN`]).
     pub shank_length_coef: f64,
     /// True if the shank length is not printed but filled in ([`TABLE4_SHANK_LENGTH_FILL_IN`]).
     pub shank_length_filled_in: bool,
+    /// Foot "length relative to height" as printed.
     pub foot_length_coef: f64,
 }
 
@@ -202,8 +209,11 @@ pub fn coefficients(table: PaperBspTable, sex: Sex) -> PaperCoefficients {
 /// the vertical, forward positive; θ3 foot from the horizontal, toes up positive (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PaperAngles {
+    /// θ1: thigh from the vertical, forward positive (rad).
     pub theta1_rad: f64,
+    /// θ2: shank from the vertical, forward positive (rad).
     pub theta2_rad: f64,
+    /// θ3: foot from the horizontal, toes up positive (rad).
     pub theta3_rad: f64,
 }
 
@@ -231,6 +241,7 @@ impl PaperAngles {
 /// The inputs of the paper's method for one person, one exoskeleton and one posture.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PaperInputs {
+    /// Sex column of the table used.
     pub sex: Sex,
     /// Stature (m), in (0, 2.5].
     pub stature_m: f64,
@@ -240,38 +251,55 @@ pub struct PaperInputs {
     pub exo_total_mass_kg: f64,
     /// m_hip, m_knee, m_Ankle (kg), each in [0, 50], together at most the exoskeleton's mass.
     pub actuator_hip_kg: f64,
+    /// m_knee (kg).
     pub actuator_knee_kg: f64,
+    /// m_Ankle (kg).
     pub actuator_ankle_kg: f64,
+    /// Table 4 or Table 5.
     pub table: PaperBspTable,
+    /// The posture.
     pub angles: PaperAngles,
 }
 
 /// Input errors; each names the field, the value and the allowed range.
 #[derive(Debug, Error, PartialEq)]
 pub enum PaperError {
+    /// A number outside its allowed range (or not finite).
     #[error("{field} = {value} is out of range: allowed {allowed}")]
     OutOfRange {
+        /// Name of the input field.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// The allowed range.
         allowed: &'static str,
     },
+    /// m_hip + m_knee + m_Ankle exceed the exoskeleton's total mass (m_ex would be negative).
     #[error(
         "actuator masses hip {hip_kg} + knee {knee_kg} + ankle {ankle_kg} kg exceed \
          exo_total_mass_kg = {total_kg} kg: allowed at most the exoskeleton's total mass \
          (m_ex = total − actuators ≥ 0)"
     )]
     ActuatorsExceedExoMass {
+        /// m_hip (kg).
         hip_kg: f64,
+        /// m_knee (kg).
         knee_kg: f64,
+        /// m_Ankle (kg).
         ankle_kg: f64,
+        /// Total exoskeleton mass (kg).
         total_kg: f64,
     },
+    /// The subject's body-segment parameters could not be computed.
     #[error(transparent)]
     Anthropometry(#[from] AnthropometryError),
+    /// The leg chain could not be built.
     #[error(transparent)]
     HumanChain(#[from] HumanChainError),
+    /// The exoskeleton could not be applied to the leg chain.
     #[error(transparent)]
     Exoskeleton(#[from] ExoskeletonError),
+    /// The swing-leg dynamics failed.
     #[error(transparent)]
     LegDynamics(#[from] LegDynamicsError),
 }
@@ -379,7 +407,9 @@ pub struct PaperSegmentValues {
     pub m4_knee_kg: f64,
     /// l = "length relative to height" × stature (m).
     pub l1_thigh_m: f64,
+    /// l2 shank (m).
     pub l2_shank_m: f64,
+    /// l3 foot (m).
     pub l3_foot_m: f64,
 }
 
@@ -406,17 +436,29 @@ pub fn paper_segment_values(inputs: &PaperInputs) -> Result<PaperSegmentValues, 
 /// Everything eq. (2)–(4) takes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Eq2to4Terms {
+    /// m1 thigh (kg).
     pub m1_thigh_kg: f64,
+    /// m2 shank (kg).
     pub m2_shank_kg: f64,
+    /// m3 foot (kg).
     pub m3_foot_kg: f64,
+    /// m4, the "knee" row (thigh + shank) (kg).
     pub m4_knee_kg: f64,
+    /// m_hip, the hip actuator (kg).
     pub m_hip_kg: f64,
+    /// m_knee, the knee actuator (kg).
     pub m_knee_kg: f64,
+    /// m_Ankle, the ankle actuator (kg).
     pub m_ankle_kg: f64,
+    /// l1 thigh length (m).
     pub l1_thigh_m: f64,
+    /// l2 shank length (m).
     pub l2_shank_m: f64,
+    /// l3 foot length (m).
     pub l3_foot_m: f64,
+    /// θ1, θ2, θ3 of the posture.
     pub angles: PaperAngles,
+    /// g (m/s²).
     pub g_mps2: f64,
 }
 
@@ -490,8 +532,11 @@ impl PaperJointTorque {
 /// T1 (hip), T2 (knee), T3 (ankle) of eq. (2)–(4).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PaperTorques {
+    /// T1, eq. (2).
     pub t1_hip: PaperJointTorque,
+    /// T2, eq. (3).
     pub t2_knee: PaperJointTorque,
+    /// T3, eq. (4).
     pub t3_ankle: PaperJointTorque,
 }
 
@@ -560,8 +605,11 @@ impl ExoforgeOptions {
 /// chain with the exoskeleton applied.
 #[derive(Clone, Debug)]
 pub struct ExoforgeLeg {
+    /// The subject's body-segment parameters from Exoforge's table.
     pub subject: SubjectParameters,
+    /// The exoskeleton: frame shares on the segments and point-mass actuators.
     pub exoskeleton: Exoskeleton,
+    /// The leg chain with the exoskeleton applied.
     pub chain: SagittalChain,
 }
 
@@ -647,9 +695,13 @@ pub fn exoforge_leg(
 /// Mass of one segment of Exoforge's model, by origin (kg).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct SegmentMassBreakdown {
+    /// Human segment mass (kg).
     pub human_kg: f64,
+    /// Exoskeleton frame share (kg).
     pub exo_frame_kg: f64,
+    /// Actuator point masses on the segment (kg).
     pub actuators_kg: f64,
+    /// Sum of all parts of the segment (kg).
     pub total_kg: f64,
 }
 
@@ -657,9 +709,13 @@ pub struct SegmentMassBreakdown {
 /// it (frame rest, and the hip actuator when mounted proximally).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ExoforgeMasses {
+    /// Thigh masses.
     pub thigh: SegmentMassBreakdown,
+    /// Shank masses.
     pub shank: SegmentMassBreakdown,
+    /// Foot masses.
     pub foot: SegmentMassBreakdown,
+    /// Exoskeleton frame rest and proximally mounted hip actuator on the pelvis (kg).
     pub pelvis_exo_kg: f64,
 }
 
@@ -681,7 +737,9 @@ fn breakdown(chain: &SagittalChain, name: &str) -> SegmentMassBreakdown {
 /// Eq. (1) as printed next to the physically meaningful masses of Exoforge's model.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct MassComparison {
+    /// Eq. (1) masses and printed lengths.
     pub paper_eq1: PaperSegmentValues,
+    /// Exoforge's segment masses.
     pub exoforge: ExoforgeMasses,
 }
 
@@ -713,11 +771,17 @@ fn exoforge_masses(chain: &SagittalChain) -> ExoforgeMasses {
 /// dorsiflexion; zero for a held posture.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct JointRates {
+    /// Hip flexion velocity (rad/s), within ±100.
     pub hip_rad_s: f64,
+    /// Knee flexion velocity (rad/s), within ±100.
     pub knee_rad_s: f64,
+    /// Ankle dorsiflexion velocity (rad/s), within ±100.
     pub ankle_rad_s: f64,
+    /// Hip flexion acceleration (rad/s²), within ±10⁴.
     pub hip_rad_s2: f64,
+    /// Knee flexion acceleration (rad/s²), within ±10⁴.
     pub knee_rad_s2: f64,
+    /// Ankle dorsiflexion acceleration (rad/s²), within ±10⁴.
     pub ankle_rad_s2: f64,
 }
 
@@ -746,11 +810,15 @@ impl JointRates {
 pub struct Comparison {
     /// Exoforge joint angles of the posture (pelvis upright).
     pub hip_flexion_deg: f64,
+    /// Knee flexion of the posture (deg).
     pub knee_flexion_deg: f64,
+    /// Ankle dorsiflexion of the posture (deg).
     pub ankle_dorsiflexion_deg: f64,
     /// The paper's angles (module docs).
     pub theta1_deg: f64,
+    /// θ2 (deg).
     pub theta2_deg: f64,
+    /// θ3 (deg).
     pub theta3_deg: f64,
     /// Eq. (2)–(4) with eq. (1) masses and the printed lengths: the paper's method as printed.
     pub paper_as_printed: PaperTorques,
@@ -763,6 +831,7 @@ pub struct Comparison {
     pub exoforge_static: LegTorques,
     /// The same with the joint velocities and accelerations of the sample (N·m).
     pub exoforge_dynamic: LegTorques,
+    /// Eq. (1) masses next to Exoforge's.
     pub masses: MassComparison,
 }
 
@@ -848,22 +917,30 @@ pub fn compare(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MotorKind {
+    /// Brushless DC motor.
     Brushless,
+    /// Brushed DC motor.
     Brushed,
 }
 
 /// A row of the paper's Figure 10 ("Characteristics of motors from database"), as printed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Figure10Motor {
+    /// Brushless or brushed.
     pub kind: MotorKind,
+    /// Part number as printed.
     pub part_number: u32,
+    /// Torque column as printed (mN·m).
     pub torque_mnm: f64,
+    /// Mass as printed (g).
     pub mass_g: f64,
     /// The column headed "Power(W)" (for the brushless rows it holds speeds: see the docs).
     pub printed_power_column: f64,
     /// The column headed "Speed(rpm)" (for the brushless rows it holds powers).
     pub printed_speed_column: f64,
+    /// Voltage as printed (V).
     pub voltage_v: f64,
+    /// Price as printed (EUR).
     pub price_eur: f64,
 }
 
