@@ -60,11 +60,14 @@ pub const MASS_FRACTION_SUM_RANGE: (f64, f64) = (0.98, 1.02);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Sex {
+    /// Male.
     Male,
+    /// Female.
     Female,
 }
 
 impl Sex {
+    /// Lower-case name: `male`, `female`.
     pub fn name(self) -> &'static str {
         match self {
             Sex::Male => "male",
@@ -97,13 +100,16 @@ impl FromStr for Sex {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RowSex {
+    /// Male rows only.
     Male,
+    /// Female rows only.
     Female,
     /// Both sexes (a sexless table such as Dempster's).
     Any,
 }
 
 impl RowSex {
+    /// True if a row of this sex applies to a subject of `sex`.
     pub fn matches(self, sex: Sex) -> bool {
         matches!(
             (self, sex),
@@ -154,6 +160,7 @@ pub enum BspModel {
 }
 
 impl BspModel {
+    /// Both bundled models.
     pub const ALL: [BspModel; 2] = [BspModel::DeLeva1996, BspModel::DempsterWinter2009];
 
     /// Short name, as accepted by `FromStr`: `de-leva`, `dempster`.
@@ -222,16 +229,22 @@ pub enum Segment {
     Torso,
     /// "Pelvis" MIDA–MIDH of the BMClab file (not in de Leva's Table 4; used by no segmentation).
     Pelvis,
+    /// Upper arm (de Leva and Dempster SJC–EJC).
     UpperArm,
+    /// Forearm (de Leva EJC–WJC; Dempster EJC–STYL).
     Forearm,
+    /// Hand (de Leva WJC–MET3; Dempster WJC–KNU2).
     Hand,
+    /// Thigh (de Leva HJC–KJC; Dempster GTR–KJC).
     Thigh,
     /// Shank (Dempster/Winter: "leg").
     Shank,
+    /// Foot (de Leva HEEL–TTIP; Dempster LMAL–MT2).
     Foot,
 }
 
 impl Segment {
+    /// Every segment, in declaration order.
     pub const ALL: [Segment; 13] = [
         Segment::Head,
         Segment::Trunk,
@@ -343,6 +356,7 @@ pub enum TrunkSegmentation {
 }
 
 impl TrunkSegmentation {
+    /// The trunk segments of this segmentation.
     pub fn trunk_segments(self) -> &'static [Segment] {
         match self {
             TrunkSegmentation::Single => &[Segment::Trunk],
@@ -374,13 +388,16 @@ impl TrunkSegmentation {
 /// Segment length as a fraction of stature, with where the ratio comes from.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StatureLengthRule {
+    /// Segment length / stature.
     pub fraction_of_stature: f64,
+    /// Where the ratio comes from.
     pub source: String,
 }
 
 /// One row of a BSP table: one segment (one endpoint definition) for one sex.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SegmentRow {
+    /// The segment this row describes.
     pub segment: Segment,
     /// 1 = primary endpoint definition (used by [`segment_parameters`]); 2, 3, … = alternatives.
     pub variant: u8,
@@ -388,7 +405,9 @@ pub struct SegmentRow {
     pub label: String,
     /// Endpoint from which the CoM is measured (proximal or cranial).
     pub proximal_endpoint: String,
+    /// Endpoint at the other end of the segment length (distal or caudal).
     pub distal_endpoint: String,
+    /// The sex the row applies to.
     pub sex: RowSex,
     /// Segment mass / body mass, in (0, 1].
     pub mass_fraction_of_body: f64,
@@ -431,6 +450,7 @@ pub struct BspTable {
     pub name: String,
     /// Bibliographic source or file path.
     pub source: String,
+    /// The segment rows.
     pub rows: Vec<SegmentRow>,
 }
 
@@ -570,6 +590,7 @@ fn de_leva_length_rule(r: &BundledRow) -> Option<StatureLengthRule> {
 /// The subject: sex, stature, body mass, and optionally measured segment lengths.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SubjectInput {
+    /// Sex of the subject (selects the table rows).
     pub sex: Sex,
     /// Stature (m), in (0, [`MAX_STATURE_M`]].
     pub stature_m: f64,
@@ -578,10 +599,12 @@ pub struct SubjectInput {
     /// Measured segment lengths (m), each overriding the stature rule of its segment; each in
     /// (0, stature], at most one per segment.
     pub explicit_lengths_m: Vec<(Segment, f64)>,
+    /// Single trunk or de Leva's three-part trunk; default single.
     pub trunk_segmentation: TrunkSegmentation,
 }
 
 impl SubjectInput {
+    /// A subject with stature rules for every length and a single trunk.
     pub fn new(sex: Sex, stature_m: f64, body_mass_kg: f64) -> Self {
         SubjectInput {
             sex,
@@ -598,6 +621,7 @@ impl SubjectInput {
         self
     }
 
+    /// Use `trunk` for the whole-body segment set.
     pub fn with_trunk_segmentation(mut self, trunk: TrunkSegmentation) -> Self {
         self.trunk_segmentation = trunk;
         self
@@ -647,13 +671,17 @@ fn check_range(field: &str, value: f64, max: f64, allowed: &str) -> Result<(), A
 /// of one side.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SegmentParameters {
+    /// The segment.
     pub segment: Segment,
     /// Label of the table row used.
     pub label: String,
+    /// Endpoint from which the CoM is measured.
     pub proximal_endpoint: String,
+    /// Endpoint at the other end of the segment length.
     pub distal_endpoint: String,
     /// Number of such segments in the body (2 = left and right).
     pub count: u8,
+    /// Segment length (m): measured, or fraction of stature × stature.
     pub length_m: f64,
     /// Where the length comes from (the stature rule's source, or "explicit").
     pub length_source: String,
@@ -661,6 +689,7 @@ pub struct SegmentParameters {
     pub mass_fraction_of_body: f64,
     /// Mass (kg) after renormalisation.
     pub mass_kg: f64,
+    /// CoM distance from the proximal endpoint / length, as tabulated.
     pub com_fraction_from_proximal: f64,
     /// CoM distance from the proximal endpoint (m).
     pub com_from_proximal_m: f64,
@@ -678,19 +707,26 @@ pub struct SegmentParameters {
 pub struct SubjectParameters {
     /// Name of the table used.
     pub model: String,
+    /// Bibliographic source (or file path) of the table.
     pub model_source: String,
+    /// Sex of the subject.
     pub sex: Sex,
+    /// Stature (m).
     pub stature_m: f64,
+    /// Body mass (kg).
     pub body_mass_kg: f64,
+    /// Trunk segmentation of the whole-body set.
     pub trunk_segmentation: TrunkSegmentation,
     /// Σ (count × mass fraction) of the table over the whole-body set.
     pub mass_fraction_sum: f64,
     /// 1 / `mass_fraction_sum`: the factor applied to every mass fraction.
     pub mass_renormalisation_factor: f64,
+    /// Every segment of the whole-body set, one entry per segment kind (limb segments: one side).
     pub segments: Vec<SegmentParameters>,
 }
 
 impl SubjectParameters {
+    /// The parameters of `segment`, if it is in the whole-body set.
     pub fn segment(&self, segment: Segment) -> Option<&SegmentParameters> {
         self.segments.iter().find(|s| s.segment == segment)
     }
@@ -804,72 +840,130 @@ pub fn segment_parameters(
 /// allowed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnthropometryError {
+    /// A subject value (stature, body mass, explicit length) outside its range or not finite.
     #[error("{field} = {value} is out of range: allowed {allowed}")]
     OutOfRange {
+        /// Name of the field.
         field: String,
+        /// The value given.
         value: f64,
+        /// The allowed range.
         allowed: String,
     },
+    /// A sex name that is not `male`/`m` or `female`/`f`.
     #[error(
         "unknown sex '{value}': allowed values are \"male\" (or \"m\"), \"female\" (or \"f\")"
     )]
-    UnknownSex { value: String },
+    UnknownSex {
+        /// The text given.
+        value: String,
+    },
+    /// A table sex code that is not `M`, `F` or `any`.
     #[error("unknown table sex '{value}': allowed values are \"M\", \"F\", \"any\"")]
-    UnknownRowSex { value: String },
+    UnknownRowSex {
+        /// The text given.
+        value: String,
+    },
+    /// A model name that is not a bundled [`BspModel`].
     #[error("unknown BSP model '{value}': allowed values are \"de-leva\", \"dempster\"")]
-    UnknownModel { value: String },
+    UnknownModel {
+        /// The text given.
+        value: String,
+    },
+    /// A segment name or label that is not a [`Segment`] (with an optional variant 1–255).
     #[error(
         "unknown segment '{value}': allowed values are head, trunk, upper_trunk, middle_trunk, \
          lower_trunk, torso, pelvis, upper_arm, forearm, hand, thigh, shank, foot (also \
          CamelCase or spaced, e.g. UpperArm, \"Upper arm\"), optionally followed by a variant \
          number 1-255 (\"Head 2\")"
     )]
-    UnknownSegment { value: String },
+    UnknownSegment {
+        /// The text given.
+        value: String,
+    },
+    /// The table has no primary row for a segment of the whole-body set.
     #[error("table '{table}': no primary row for segment {segment} (sex {sex})")]
     MissingSegment {
+        /// Name of the table.
         table: String,
+        /// The segment without a row.
         segment: Segment,
+        /// The subject's sex.
         sex: Sex,
     },
+    /// More than one primary row matches a segment and sex.
     #[error(
         "table '{table}': {count} primary rows match segment {segment} for sex {sex}, expected one"
     )]
     AmbiguousSegment {
+        /// Name of the table.
         table: String,
+        /// The segment.
         segment: Segment,
+        /// The subject's sex.
         sex: Sex,
+        /// Number of matching rows.
         count: usize,
     },
+    /// A segment has neither a stature length rule nor an explicit length.
     #[error(
         "table '{table}': segment {segment} has no length rule (length_fraction_of_stature) and \
          no explicit length was given"
     )]
-    MissingLength { table: String, segment: Segment },
+    MissingLength {
+        /// Name of the table.
+        table: String,
+        /// The segment without a length.
+        segment: Segment,
+    },
+    /// Two explicit lengths for the same segment.
     #[error("explicit length of segment {segment} given more than once")]
-    DuplicateExplicitLength { segment: Segment },
+    DuplicateExplicitLength {
+        /// The segment given twice.
+        segment: Segment,
+    },
+    /// An explicit length for a segment outside the whole-body set (e.g. `trunk` with a
+    /// three-part trunk).
     #[error(
         "explicit length given for segment {segment}, which is not in the whole-body set of \
          trunk segmentation {trunk_segmentation:?}"
     )]
     ExplicitLengthNotInSegmentSet {
+        /// The segment given.
         segment: Segment,
+        /// The subject's trunk segmentation.
         trunk_segmentation: TrunkSegmentation,
     },
+    /// Σ (count × mass fraction) outside [`MASS_FRACTION_SUM_RANGE`].
     #[error(
         "table '{table}': the mass fractions of the whole-body set (bilateral segments twice) \
          for sex {sex} sum to {sum}: allowed [0.98, 1.02]"
     )]
-    MassFractionSum { table: String, sex: Sex, sum: f64 },
+    MassFractionSum {
+        /// Name of the table.
+        table: String,
+        /// The subject's sex.
+        sex: Sex,
+        /// The sum found.
+        sum: f64,
+    },
+    /// A table value outside its range ([`SegmentRow`] documents the ranges).
     #[error(
         "table '{table}', row '{label}' (sex {sex}): {field} = {value} is out of range: \
          allowed {allowed}"
     )]
     InvalidTableValue {
+        /// Name of the table.
         table: String,
+        /// Label of the row.
         label: String,
+        /// Sex of the row.
         sex: RowSex,
+        /// Name of the column.
         field: &'static str,
+        /// The value found.
         value: f64,
+        /// The allowed range.
         allowed: &'static str,
     },
 }
