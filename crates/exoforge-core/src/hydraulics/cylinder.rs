@@ -21,7 +21,9 @@ use std::f64::consts::PI;
 /// Bore and rod of a double-acting single-rod cylinder (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CylinderSize {
+    /// Bore D (m).
     pub bore_m: f64,
+    /// Rod diameter d (m), below the bore.
     pub rod_m: f64,
 }
 
@@ -67,6 +69,7 @@ pub struct PressureOptions {
 }
 
 impl PressureOptions {
+    /// Checks supply > 0 (finite) and 0 ≤ loss < 1.
     pub fn new(supply_pa: f64, loss_fraction: f64) -> Result<Self, HydraulicsError> {
         positive("pressure_Pa", supply_pa)?;
         if !(loss_fraction.is_finite() && (0.0..1.0).contains(&loss_fraction)) {
@@ -90,6 +93,7 @@ impl PressureOptions {
 /// One sample of a cylinder over a motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CylinderSample {
+    /// Length, rate and moment arm of the cylinder at this sample.
     pub state: CylinderState,
     /// Joint torque to deliver (N·m, conjugate to the joint angle).
     pub torque_nm: f64,
@@ -109,6 +113,7 @@ pub struct CylinderSample {
     /// Torque the cylinder can deliver at this angle at the supply pressure, in the
     /// direction of +q and of −q (N·m, both ≥ 0).
     pub capacity_positive_nm: f64,
+    /// Torque the cylinder can deliver in the direction of −q (N·m, ≥ 0).
     pub capacity_negative_nm: f64,
 }
 
@@ -156,16 +161,25 @@ pub fn sample(
 /// Extremes of a cylinder over a motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CylinderSummary {
+    /// Shortest pin-to-pin length (m).
     pub min_length_m: f64,
+    /// Longest pin-to-pin length (m).
     pub max_length_m: f64,
     /// max − min length over the motion (m).
     pub stroke_m: f64,
+    /// Largest |L̇| (m/s).
     pub peak_rate_mps: f64,
+    /// Smallest perpendicular distance from the joint axis to the line of action (m).
     pub min_moment_arm_m: f64,
+    /// Largest push force (N, ≥ 0).
     pub peak_force_push_n: f64,
+    /// Largest pull force (N, ≥ 0).
     pub peak_force_pull_n: f64,
+    /// Largest supply pressure needed (Pa), losses included.
     pub peak_pressure_pa: f64,
+    /// Largest supply flow (m³/s).
     pub peak_supply_flow_m3ps: f64,
+    /// Largest hydraulic power (W; + = the pump delivers work).
     pub peak_power_w: f64,
     /// Mean of the positive hydraulic power over the samples (W).
     pub mean_positive_power_w: f64,
@@ -263,9 +277,13 @@ pub const DEFAULT_BUCKLING_SAFETY_FACTOR: f64 = 3.5;
 /// and pinned 0.7, both fixed 0.5, fixed and free 2.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EndCondition {
+    /// Both ends pinned (clevis or trunnion): K = 1.
     PinnedPinned,
+    /// One end fixed, one pinned: K = 0.7.
     FixedPinned,
+    /// Both ends fixed: K = 0.5.
     FixedFixed,
+    /// One end fixed, one free: K = 2.
     FixedFree,
 }
 

@@ -26,6 +26,7 @@ use crate::template::SagittalChain;
 /// A point fixed on a segment, in that segment's frame (m).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attachment {
+    /// Name of the segment the point is fixed on.
     pub segment: String,
     /// (x anterior, y up) in the segment frame, zero pose (m).
     pub point_m: [f64; 2],
@@ -34,6 +35,7 @@ pub struct Attachment {
 /// A cylinder between two segments, driving `joint`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CylinderMount {
+    /// Name of the cylinder.
     pub name: String,
     /// The joint whose torque the cylinder is evaluated against.
     pub joint: String,
@@ -114,9 +116,13 @@ fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 /// A [`CylinderMount`] checked against a chain: segment and joint indices.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResolvedMount {
+    /// The mount as given.
     pub mount: CylinderMount,
+    /// Index of the base end's segment in the chain.
     pub base_segment: usize,
+    /// Index of the rod end's segment in the chain.
     pub rod_segment: usize,
+    /// Index of the driven joint in the chain.
     pub joint: usize,
 }
 
@@ -133,8 +139,9 @@ pub struct CylinderState {
     pub perpendicular_m: f64,
     /// ∂L/∂qⱼ for every joint of the chain (m/rad).
     pub dl_dq_m: Vec<f64>,
-    /// Base and rod ends in the root frame (m).
+    /// Base end in the root frame (m).
     pub base_m: [f64; 2],
+    /// Rod end in the root frame (m).
     pub rod_m: [f64; 2],
 }
 

@@ -21,54 +21,96 @@ use thiserror::Error;
 /// Errors from hydraulic geometry, physics and sizing (all caused by the input).
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum HydraulicsError {
+    /// A cylinder end names a segment the chain does not have.
     #[error(
         "cylinder '{cylinder}': segment '{segment}' is not in the chain (segments: {available})"
     )]
     UnknownSegment {
+        /// Name of the cylinder.
         cylinder: String,
+        /// The segment named.
         segment: String,
+        /// The chain's segments, comma-separated.
         available: String,
     },
+    /// A cylinder names a joint the chain does not have.
     #[error("cylinder '{cylinder}': joint '{joint}' is not in the chain (joints: {available})")]
     UnknownJoint {
+        /// Name of the cylinder.
         cylinder: String,
+        /// The joint named.
         joint: String,
+        /// The chain's joints, comma-separated.
         available: String,
     },
+    /// Both cylinder ends on one segment.
     #[error(
         "cylinder '{cylinder}': both ends are on segment '{segment}': its length never changes"
     )]
-    SameSegment { cylinder: String, segment: String },
+    SameSegment {
+        /// Name of the cylinder.
+        cylinder: String,
+        /// The segment of both ends.
+        segment: String,
+    },
+    /// The cylinder's joint is not on the chain path between its two segments.
     #[error("cylinder '{cylinder}': joint '{joint}' does not lie between segments '{base}' and '{rod}', so the cylinder cannot move it")]
     JointNotSpanned {
+        /// Name of the cylinder.
         cylinder: String,
+        /// The joint named.
         joint: String,
+        /// Segment of the base (barrel pin) end.
         base: String,
+        /// Segment of the rod end.
         rod: String,
     },
+    /// A parameter outside its allowed range or not finite.
     #[error("{what} = {value}: {allowed}")]
     Invalid {
+        /// Name of the parameter.
         what: String,
+        /// The value given.
         value: f64,
+        /// What is allowed.
         allowed: String,
     },
+    /// The number of joint angles differs from the chain's joint count.
     #[error("joint angles: {given} given, the chain has {joints} joints")]
-    AngleCount { given: usize, joints: usize },
+    AngleCount {
+        /// Angles given.
+        given: usize,
+        /// Joints of the chain.
+        joints: usize,
+    },
+    /// The pin-to-pin length is zero or negative at a motion sample.
     #[error("cylinder '{cylinder}': its attachment points coincide (length {length_m:.3e} m ≤ 0) at sample {sample}: the cylinder would need a zero or negative length")]
     ZeroLength {
+        /// Name of the cylinder.
         cylinder: String,
+        /// Pin-to-pin length at the sample (m).
         length_m: f64,
+        /// Index of the motion sample.
         sample: usize,
     },
+    /// Stroke + dead length exceed the shortest pin-to-pin length over the motion.
     #[error("cylinder '{cylinder}': stroke {stroke_m:.4} m + dead length {dead_length_m:.4} m = {needed_m:.4} m exceeds the shortest pin-to-pin length {min_length_m:.4} m: the cylinder body would need a negative length ({margin_m:.4} m)")]
     NegativeBody {
+        /// Name of the cylinder.
         cylinder: String,
+        /// Stroke (m).
         stroke_m: f64,
+        /// Dead length (m).
         dead_length_m: f64,
+        /// Stroke + dead length (m).
         needed_m: f64,
+        /// Shortest pin-to-pin length over the motion (m).
         min_length_m: f64,
+        /// Shortest length − needed length (m), negative.
         margin_m: f64,
     },
+    /// Other bad input (a non-finite attachment point, a segment the leg layout needs), with
+    /// its message.
     #[error("{0}")]
     Input(String),
 }

@@ -17,6 +17,7 @@ pub struct RotaryActuator {
 }
 
 impl RotaryActuator {
+    /// Checks the displacement is positive and finite.
     pub fn new(displacement_m3_per_rad: f64) -> Result<Self, HydraulicsError> {
         positive("displacement_m3_per_rad", displacement_m3_per_rad)?;
         Ok(Self {
