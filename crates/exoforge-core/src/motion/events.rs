@@ -47,7 +47,9 @@ impl Default for EventDetector {
 /// was already under way at the first sample or still under way at the last.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
+    /// Heel-strike time (s), if the contact starts within the data.
     pub start_s: Option<f64>,
+    /// Toe-off time (s), if the contact ends within the data.
     pub end_s: Option<f64>,
 }
 

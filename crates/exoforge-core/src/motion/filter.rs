@@ -28,41 +28,82 @@ use thiserror::Error;
 /// that work on a [`Motion`] wrap errors in [`SignalError::Channel`] to name the channel.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SignalError {
+    /// A time sample not finite or not after the previous one.
     #[error("time sample {index} ({value} s) is not finite or not after the previous one ({previous} s): time must strictly increase")]
     Time {
+        /// Index of the sample.
         index: usize,
+        /// The time found (s).
         value: f64,
+        /// The previous time (s).
         previous: f64,
     },
+    /// A value that is NaN or infinite.
     #[error("sample {index} is {value}: every value must be finite")]
-    NotFinite { index: usize, value: f64 },
+    NotFinite {
+        /// Index of the sample.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// A series whose length differs from the time base (or from the input).
     #[error("{found} values for {expected} time samples")]
-    Length { found: usize, expected: usize },
+    Length {
+        /// Values given.
+        found: usize,
+        /// Samples expected.
+        expected: usize,
+    },
+    /// Fewer samples than the operation needs.
     #[error("{found} samples, at least {needed} needed ({why})")]
     TooShort {
+        /// Samples given.
         found: usize,
+        /// Samples needed.
         needed: usize,
+        /// What needs them.
         why: &'static str,
     },
+    /// A parameter (order, rate, cutoff, step) outside its allowed range.
     #[error("{name} = {value}: {allowed}")]
     Parameter {
+        /// Name of the parameter.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// What is allowed.
         allowed: String,
     },
+    /// A time sample off the uniform grid by more than [`UNIFORM_TOLERANCE_STEPS`].
     #[error("time sample {index} ({value} s) is {offset_steps:.3} steps off the uniform grid {start} s + k·{step} s (allowed: {UNIFORM_TOLERANCE_STEPS} steps): resample onto a uniform time base first")]
     NotUniform {
+        /// Index of the sample.
         index: usize,
+        /// The time found (s).
         value: f64,
+        /// First time of the grid (s).
         start: f64,
+        /// Grid step (s).
         step: f64,
+        /// Distance from the grid point, in steps.
         offset_steps: f64,
     },
+    /// A time asked for outside the data (no extrapolation).
     #[error("time {time} s lies outside the data ({start} … {end} s): no extrapolation")]
-    OutOfRange { time: f64, start: f64, end: f64 },
+    OutOfRange {
+        /// The time asked for (s).
+        time: f64,
+        /// First time of the data (s).
+        start: f64,
+        /// Last time of the data (s).
+        end: f64,
+    },
+    /// An error in a named channel of a [`Motion`].
     #[error("channel '{channel}': {source}")]
     Channel {
+        /// Name of the channel.
         channel: String,
+        /// The error in it.
         #[source]
         source: Box<SignalError>,
     },
@@ -236,10 +277,12 @@ impl Butterworth {
         })
     }
 
+    /// Filter order N (1–[`MAX_ORDER`]).
     pub fn order(&self) -> usize {
         self.order
     }
 
+    /// Sample rate the filter was designed for (Hz).
     pub fn sample_rate_hz(&self) -> f64 {
         self.sample_rate_hz
     }
@@ -546,8 +589,11 @@ pub fn central_differences(
 /// A smoothed signal and its first two time derivatives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Smoothed {
+    /// The low-passed samples (the input's unit).
     pub position: Vec<f64>,
+    /// First time derivative (input unit/s).
     pub velocity: Vec<f64>,
+    /// Second time derivative (input unit/s²).
     pub acceleration: Vec<f64>,
 }
 

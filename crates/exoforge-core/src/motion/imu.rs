@@ -290,10 +290,15 @@ pub const SEGMENTS: [&str; 8] = [
 /// A Motion angle channel from a pair of segments.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointChannel {
+    /// Motion channel name (`hip_flexion_r`, …).
     pub channel: &'static str,
+    /// The joint.
     pub joint: Joint,
+    /// The body side.
     pub side: Side,
+    /// Name of the proximal segment (one of [`SEGMENTS`]).
     pub proximal: &'static str,
+    /// Name of the distal segment (one of [`SEGMENTS`]).
     pub distal: &'static str,
 }
 
@@ -496,6 +501,7 @@ impl Madgwick {
         }
     }
 
+    /// Starting at orientation `q` (sensor → NWU).
     pub fn with_orientation(beta: f64, q: Orientation) -> Self {
         Self { q, beta }
     }
@@ -505,6 +511,7 @@ impl Madgwick {
         self.q
     }
 
+    /// Replaces the orientation estimate.
     pub fn set_orientation(&mut self, q: Orientation) {
         self.q = q;
     }
@@ -606,11 +613,14 @@ pub struct Mahony {
     q: Orientation,
     /// −b̂: the integral term (rad/s, sensor frame).
     integral: Vector3<f64>,
+    /// Proportional gain K_p (rad/s).
     pub kp: f64,
+    /// Integral (bias-tracking) gain K_i (rad/s²); 0 disables the bias estimate.
     pub ki: f64,
 }
 
 impl Mahony {
+    /// Starting at the identity (sensor frame = NWU) with zero bias.
     pub fn new(kp: f64, ki: f64) -> Self {
         Self {
             q: UnitQuaternion::identity(),
@@ -620,6 +630,7 @@ impl Mahony {
         }
     }
 
+    /// Starting at orientation `q` (sensor → NWU) with zero bias.
     pub fn with_orientation(kp: f64, ki: f64, q: Orientation) -> Self {
         Self {
             q,
@@ -632,6 +643,7 @@ impl Mahony {
         self.q
     }
 
+    /// Replaces the orientation estimate; the bias estimate is kept.
     pub fn set_orientation(&mut self, q: Orientation) {
         self.q = q;
     }

@@ -79,7 +79,9 @@ pub fn derivative(times: &[f64], values: &[f64], period: Option<f64>, out: &mut 
 /// 6 Hz for walking kinematics).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FourierSeries {
+    /// Period T of the cycle (s).
     pub period_s: f64,
+    /// Mean a₀ (the channel's unit).
     pub mean: f64,
     /// Linear trend b (units per second) of a progressing coordinate; 0 for a periodic one.
     pub slope: f64,
@@ -157,7 +159,10 @@ pub enum Differentiation {
     /// filter (the two-pass cutoff corrected, Winter 2009) and central differences
     /// ([`filter::smooth_derivatives`]; needs a uniform time base). The channel values are
     /// replaced by the filtered ones.
-    LowPass { cutoff_hz: f64 },
+    LowPass {
+        /// Low-pass cutoff (Hz), > 0.
+        cutoff_hz: f64,
+    },
 }
 
 impl Differentiation {

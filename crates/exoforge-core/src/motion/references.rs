@@ -51,13 +51,18 @@ fn finite(name: &'static str, v: f64) -> Result<(), SignalError> {
 /// velocity has T = 2h/v = 0.4 s, the fast ramp of their joint 3.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cycloid {
+    /// Start of the ramp (s).
     pub start_s: f64,
+    /// Duration T of the ramp (s), > 0.
     pub ramp_period_s: f64,
+    /// Value before the ramp (rad or m).
     pub from: f64,
+    /// Change h over the ramp (rad or m); the end value is `from + amplitude`.
     pub amplitude: f64,
 }
 
 impl Cycloid {
+    /// Checks that every value is finite and the ramp period positive.
     pub fn new(
         start_s: f64,
         ramp_period_s: f64,
@@ -131,13 +136,18 @@ impl Reference for Cycloid {
 /// (10/√3) h/T² ≈ 5.77 h/T² at τ = ½ − √3/6.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MinimumJerk {
+    /// Start of the motion (s).
     pub start_s: f64,
+    /// Duration T of the motion (s), > 0.
     pub duration_s: f64,
+    /// Value before the motion (rad or m).
     pub from: f64,
+    /// Value after the motion (rad or m).
     pub to: f64,
 }
 
 impl MinimumJerk {
+    /// Checks that every value is finite and the duration positive.
     pub fn new(start_s: f64, duration_s: f64, from: f64, to: f64) -> Result<Self, SignalError> {
         finite("start_s", start_s)?;
         positive("duration_s", duration_s, "duration (s)")?;
@@ -179,13 +189,18 @@ impl Reference for MinimumJerk {
 /// q = offset + A sin(2πf t + φ), q̇ = 2πf A cos(·), q̈ = −(2πf)² A sin(·).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sine {
+    /// Amplitude A (rad or m).
     pub amplitude: f64,
+    /// Frequency f (Hz), > 0.
     pub frequency_hz: f64,
+    /// Phase φ (rad).
     pub phase_rad: f64,
+    /// Offset (rad or m).
     pub offset: f64,
 }
 
 impl Sine {
+    /// Checks that every value is finite and the frequency positive.
     pub fn new(
         amplitude: f64,
         frequency_hz: f64,

@@ -13,10 +13,13 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use thiserror::Error;
 
+/// Body side of a sided channel, contact track or gait event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
+    /// Right side (suffix `_r`).
     Right,
+    /// Left side (suffix `_l`).
     Left,
 }
 
@@ -30,17 +33,24 @@ impl Side {
     }
 }
 
+/// Kind of gait event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GaitEventKind {
+    /// Initial contact of the foot.
     HeelStrike,
+    /// Last contact of the foot (start of swing).
     ToeOff,
 }
 
+/// A gait event of one foot at one time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct GaitEvent {
+    /// The foot's side.
     pub side: Side,
+    /// Heel strike or toe off.
     pub kind: GaitEventKind,
+    /// Time of the event (s), on the motion's time base.
     pub time_s: f64,
 }
 
@@ -48,18 +58,24 @@ pub struct GaitEvent {
 /// free moment about the vertical (N·m). A sample without contact has zero force.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GroundReactionTrack {
+    /// The foot's side.
     pub side: Side,
+    /// Ground reaction force on the foot, lab frame (N), one per sample.
     pub force_n: Vec<[f64; 3]>,
+    /// Centre of pressure, lab frame (m), one per sample.
     pub cop_m: Vec<[f64; 3]>,
+    /// Free moment about the vertical (N·m), one per sample.
     pub free_moment_nm: Vec<f64>,
 }
 
 /// A motion: channels on a strictly increasing time base.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Motion {
+    /// Name of the motion (used in messages).
     pub name: String,
     /// Provenance: where the data come from.
     pub source: String,
+    /// Sample times (s), strictly increasing.
     pub time_s: Vec<f64>,
     /// Joint angles (rad) by channel name.
     pub angles_rad: BTreeMap<String, Vec<f64>>,
@@ -70,59 +86,85 @@ pub struct Motion {
     pub velocities: BTreeMap<String, Vec<f64>>,
     /// Second time derivatives (rad/s² or m/s²), likewise.
     pub accelerations: BTreeMap<String, Vec<f64>>,
+    /// Ground reaction tracks, one per side that has one.
     pub ground: Vec<GroundReactionTrack>,
+    /// Gait events (heel strikes, toe offs) of both sides.
     pub events: Vec<GaitEvent>,
     /// Cycle duration (s) when the motion is exactly one periodic cycle whose last sample
     /// precedes the first one by one step.
     pub period_s: Option<f64>,
 }
 
+/// Invalid motion data; each names the motion, the channel or sample and the rule.
 #[derive(Debug, Error, PartialEq)]
 pub enum MotionError {
+    /// A time sample not finite or not after the previous one.
     #[error("motion '{motion}': time sample {index} ({value} s) is not finite or not after the previous one ({previous} s): time must strictly increase")]
     Time {
+        /// Name of the motion.
         motion: String,
+        /// Index of the sample.
         index: usize,
+        /// The time found (s).
         value: f64,
+        /// The previous time (s).
         previous: f64,
     },
+    /// A channel whose length differs from the time base.
     #[error(
         "motion '{motion}': channel '{channel}' has {found} samples, the time base {expected}"
     )]
     Length {
+        /// Name of the motion.
         motion: String,
+        /// Name of the channel.
         channel: String,
+        /// Samples in the channel.
         found: usize,
+        /// Samples in the time base.
         expected: usize,
     },
+    /// A non-finite value in a channel.
     #[error("motion '{motion}': channel '{channel}' sample {index} is {value}: every value must be finite")]
     NotFinite {
+        /// Name of the motion.
         motion: String,
+        /// Name of the channel.
         channel: String,
+        /// Index of the sample.
         index: usize,
+        /// The value found.
         value: f64,
     },
+    /// Fewer samples than needed.
     #[error("motion '{motion}': {found} samples; at least {needed} are needed")]
     TooShort {
+        /// Name of the motion.
         motion: String,
+        /// Samples given.
         found: usize,
+        /// Samples needed.
         needed: usize,
     },
 }
 
 impl Motion {
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.time_s.len()
     }
 
+    /// True if there are no samples.
     pub fn is_empty(&self) -> bool {
         self.time_s.is_empty()
     }
 
+    /// Samples of angle channel `channel` (rad), if present.
     pub fn angle(&self, channel: &str) -> Option<&[f64]> {
         self.angles_rad.get(channel).map(Vec::as_slice)
     }
 
+    /// Samples of position channel `channel` (m), if present.
     pub fn position(&self, channel: &str) -> Option<&[f64]> {
         self.positions_m.get(channel).map(Vec::as_slice)
     }
@@ -141,6 +183,7 @@ impl Motion {
         ])
     }
 
+    /// Ground reaction track of `side`, if present.
     pub fn ground(&self, side: Side) -> Option<&GroundReactionTrack> {
         self.ground.iter().find(|g| g.side == side)
     }
