@@ -117,11 +117,18 @@ impl GroundScaling {
 /// reactions.
 #[derive(Clone, Debug)]
 pub struct Cycle {
+    /// Name of the motion the stride comes from.
     pub name: String,
+    /// Leg states, one per sample.
     pub states: Vec<LegState>,
+    /// Share of the load above the hip carried by this leg per sample, `None` in swing
+    /// ([`support_share`]).
     pub shares: Vec<Option<f64>>,
+    /// Duration each sample stands for (s).
     pub weight_s: Vec<f64>,
+    /// Static or dynamic evaluation.
     pub mode: DynamicsMode,
+    /// The trial's measured ground reaction on this leg's foot, if used.
     pub ground: Option<TrialGround>,
 }
 
@@ -192,10 +199,12 @@ impl Cycle {
         Ok(self)
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.states.len()
     }
 
+    /// True if there are no samples.
     pub fn is_empty(&self) -> bool {
         self.states.is_empty()
     }

@@ -62,7 +62,9 @@ pub const CONTACT_SPEEDS: ContactSpeeds = ContactSpeeds {
 /// zero pose: x forward along the sole, y up).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sole {
+    /// Heel contact point (m).
     pub heel_m: [f64; 2],
+    /// Toe contact point (m).
     pub toe_m: [f64; 2],
 }
 
@@ -111,28 +113,53 @@ pub struct WholeBody {
 /// Errors of the ground-reaction estimate.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum GroundEstimateError {
+    /// The chain's segments are not pelvis, thigh, shank, foot (or the subject has no foot);
+    /// holds the chain's name.
     #[error("the leg chain '{0}' must have the segments pelvis, thigh, shank, foot")]
     NotALeg(String),
+    /// A body part with a negative or non-finite mass or inertia.
     #[error("body part '{label}': {quantity} = {value} is not a finite non-negative number")]
     BadPart {
+        /// Label of the part.
         label: String,
+        /// `mass_kg` or `inertia_zz_kgm2`.
         quantity: &'static str,
+        /// The value found.
         value: f64,
     },
+    /// The leg chain or upper body could not be built.
     #[error(transparent)]
     Template(#[from] HumanChainError),
+    /// The motion cannot be analysed (too short, leg channels missing); holds the message.
     #[error("{0}")]
     Motion(String),
+    /// The gait events could not be found or are inconsistent.
     #[error("motion '{motion}': {why}")]
-    Events { motion: String, why: String },
+    Events {
+        /// Name of the motion.
+        motion: String,
+        /// What went wrong.
+        why: String,
+    },
+    /// No foot in contact where the hip trajectory must be reconstructed from the floor.
     #[error("motion '{motion}': the hip trajectory cannot be reconstructed at {time_s} s: no foot is in contact (a flight phase); give the motion a hip or pelvis trajectory")]
-    Flight { motion: String, time_s: f64 },
+    Flight {
+        /// Name of the motion.
+        motion: String,
+        /// Time of the flight sample (s).
+        time_s: f64,
+    },
+    /// Filtering or differentiating a channel failed.
     #[error(transparent)]
     Signal(#[from] SignalError),
+    /// An option outside its allowed range.
     #[error("option {name} = {value}: allowed {allowed}")]
     Option {
+        /// Name of the option.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// What is allowed.
         allowed: &'static str,
     },
 }
@@ -212,6 +239,7 @@ impl WholeBody {
         self.mass_kg
     }
 
+    /// The sole of both feet.
     pub fn sole(&self) -> Sole {
         self.sole
     }
@@ -404,9 +432,11 @@ pub struct GroundEstimate {
     /// one-sided motion); feed them with the matching ground reactions to
     /// [`crate::gait::phases::LegDynamics::with_ground_reaction`].
     pub right_states: Vec<LegState>,
+    /// The left leg's states per sample.
     pub left_states: Vec<LegState>,
     /// Ground reaction on each foot per sample; `None` in swing.
     pub right: Vec<Option<GroundReaction>>,
+    /// Ground reaction on the left foot per sample; `None` in swing.
     pub left: Vec<Option<GroundReaction>>,
     /// Total external force (N) per sample.
     pub total_force_n: Vec<[f64; 2]>,
@@ -414,6 +444,7 @@ pub struct GroundEstimate {
     pub events: Vec<GaitEvent>,
     /// Stride period (s) used for the half-cycle shift and the event wrap.
     pub stride_s: f64,
+    /// Whether the hip trajectory was measured or reconstructed.
     pub hip_source: HipSource,
     /// What was assumed, in words, for the summary of every result computed from the estimate.
     pub notes: Vec<String>,
@@ -563,7 +594,9 @@ pub fn slow_foot_events(
 /// The speed thresholds of [`slow_foot_events`] (m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactSpeeds {
+    /// Heel strike when the slower sole point's speed falls below this (m/s).
     pub heel_strike_mps: f64,
+    /// Toe off when the slower sole point's speed rises above this (m/s).
     pub toe_off_mps: f64,
 }
 

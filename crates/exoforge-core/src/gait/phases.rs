@@ -31,15 +31,20 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DynamicsMode {
+    /// Gravity only: velocities and accelerations taken as zero.
     Static,
+    /// Full inverse dynamics with the given velocities and accelerations.
     Dynamic,
 }
 
 /// Position, velocity and acceleration of one coordinate.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coordinate {
+    /// Position (rad or m).
     pub q: f64,
+    /// Velocity (rad/s or m/s).
     pub qd: f64,
+    /// Acceleration (rad/s² or m/s²).
     pub qdd: f64,
 }
 
@@ -49,34 +54,48 @@ pub struct Coordinate {
 /// y up), all with their first and second time derivatives.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LegState {
+    /// Hip flexion (rad).
     pub hip: Coordinate,
+    /// Knee flexion (rad).
     pub knee: Coordinate,
+    /// Ankle dorsiflexion (rad).
     pub ankle: Coordinate,
+    /// Pelvis/trunk rotation from upright about +z (rad; forward lean negative).
     pub trunk: Coordinate,
+    /// Hip-joint centre, anterior (m).
     pub hip_x: Coordinate,
+    /// Hip-joint centre, up (m).
     pub hip_y: Coordinate,
 }
 
 /// Ground reaction on the foot: force (N), centre of pressure (m, world), free moment (N·m).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GroundReaction {
+    /// Force on the foot, (x anterior, y up) (N).
     pub force_n: [f64; 2],
+    /// Centre of pressure, world (x, y) (m).
     pub cop_m: [f64; 2],
+    /// Free moment about the z axis (N·m).
     pub free_moment_nm: f64,
 }
 
 /// Hip flexion, knee flexion and ankle dorsiflexion torques (N·m).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct LegTorques {
+    /// Hip torque (N·m), flexion positive.
     pub hip_nm: f64,
+    /// Knee torque (N·m), flexion positive.
     pub knee_nm: f64,
+    /// Ankle torque (N·m), dorsiflexion positive.
     pub ankle_nm: f64,
 }
 
 /// Gait events of the leg as fractions of the cycle in [0, 1): heel strike and toe off.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct GaitEvents {
+    /// Heel strike, fraction of the cycle.
     pub heel_strike: f64,
+    /// Toe off, fraction of the cycle.
     pub toe_off: f64,
 }
 
@@ -220,15 +239,20 @@ pub struct LegDynamics {
 /// Names the three leg joints must have in the chain, proximal to distal.
 pub const LEG_JOINTS: [&str; 3] = ["hip", "knee", "ankle"];
 
+/// Errors building [`LegDynamics`].
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LegDynamicsError {
+    /// The chain's joints are not hip, knee, ankle or its last segment is not `foot`; holds the
+    /// joints found.
     #[error("the leg chain must have joints named hip, knee, ankle (proximal to distal) and a segment named foot; found joints {0}")]
     NotALeg(String),
+    /// The chain could not be built into a model.
     #[error(transparent)]
     Template(#[from] TemplateError),
 }
 
 impl LegDynamics {
+    /// Builds the floating and support models of `chain` under `gravity_mps2` (world frame, m/s²).
     pub fn new(chain: &SagittalChain, gravity_mps2: Vec3) -> Result<Self, LegDynamicsError> {
         let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
         let is_leg = names == LEG_JOINTS && chain.segments.last().is_some_and(|s| s.name == "foot");

@@ -119,25 +119,36 @@ impl ExternalLoad {
 /// convention): force (N) and moment about z, counter-clockwise positive (N·m).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointReaction {
+    /// Force on the segment at the joint (N).
     pub force_n: Vector2<f64>,
+    /// Moment about z on the segment, counter-clockwise positive (N·m).
     pub moment_nm: f64,
 }
 
 /// Errors of [`bottom_up_newton_euler`].
 #[derive(Debug, Error, PartialEq)]
 pub enum SegmentalError {
+    /// An input slice whose length differs from the number of segments.
     #[error("{what} has {found} entries, expected one per segment ({expected})")]
     LengthMismatch {
+        /// Name of the input.
         what: &'static str,
+        /// Number of segments.
         expected: usize,
+        /// Entries given.
         found: usize,
     },
+    /// A segment mass or inertia that is negative or not finite.
     #[error("segment {index}: {quantity} = {value} is not a finite non-negative number")]
     BadSegment {
+        /// Index of the segment.
         index: usize,
+        /// `mass_kg` or `inertia_com_kgm2`.
         quantity: &'static str,
+        /// The value found.
         value: f64,
     },
+    /// A non-finite gravity; holds it (m/s²).
     #[error("gravity = {0} m/s² is not finite")]
     BadGravity(f64),
 }
@@ -233,8 +244,11 @@ pub fn bottom_up_newton_euler(
 /// dorsiflexion), N·m.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SagittalJointTorques {
+    /// Ankle torque (N·m), dorsiflexion positive.
     pub ankle_dorsiflexion_nm: f64,
+    /// Knee torque (N·m), flexion positive.
     pub knee_flexion_nm: f64,
+    /// Hip torque (N·m), flexion positive.
     pub hip_flexion_nm: f64,
 }
 
