@@ -90,8 +90,11 @@ impl Capability {
 /// Running coverage count; counts merge exactly ([`CoverageCounter::merge`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CoverageCounter {
+    /// The actuator set checked.
     pub capability: Capability,
+    /// Subjects counted.
     pub n: u64,
+    /// Subjects whose needed scale is ≤ 1 (every check met at every joint).
     pub covered: u64,
     /// Subjects failing each (joint, check).
     pub failures: [[u64; 4]; 3],
@@ -102,6 +105,7 @@ pub struct CoverageCounter {
 }
 
 impl CoverageCounter {
+    /// An empty count for `capability`.
     pub fn new(capability: Capability) -> Self {
         CoverageCounter {
             capability,
@@ -113,6 +117,7 @@ impl CoverageCounter {
         }
     }
 
+    /// Count one subject: its needed scale, binding check and failed checks.
     pub fn push(&mut self, r: &SubjectResult) {
         self.n += 1;
         let (s, j, c) = self.capability.needed_scale(r);
@@ -153,6 +158,8 @@ impl CoverageCounter {
         self.scale.merge(&other.scale).map_err(|e| e.to_string())
     }
 
+    /// Coverage share, Wilson 95 % interval, most-failed check and the scale that covers `target`
+    /// (a fraction 0–1) of the subjects.
     pub fn report(&self, target: f64) -> CoverageReport {
         let share = if self.n > 0 {
             self.covered as f64 / self.n as f64
@@ -183,16 +190,24 @@ impl CoverageCounter {
     }
 }
 
+/// Coverage of an actuator set over the subjects counted.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CoverageReport {
+    /// Subjects counted.
     pub n: u64,
+    /// Subjects covered.
     pub covered: u64,
+    /// covered / n (NaN without subjects).
     pub share: f64,
+    /// Lower end of the Wilson 95 % interval of the share.
     pub ci95_low: f64,
+    /// Upper end of the Wilson 95 % interval of the share.
     pub ci95_high: f64,
     /// The (joint, check) failed by most subjects.
     pub binding_check: Option<String>,
+    /// Subjects failing each (joint, check): hip, knee, ankle × [`CHECKS`].
     pub failures: [[u64; 4]; 3],
+    /// The share asked for in [`CoverageCounter::report`].
     pub target_share: f64,
     /// The factor by which the whole set must be scaled to cover `target_share` of the subjects.
     pub scale_for_target: f64,

@@ -40,18 +40,24 @@ pub const JOINTS: [&str; 3] = ["hip", "knee", "ankle"];
 pub struct Subject {
     /// Row number in the subjects file (1 = first data row) or sample index (0-based).
     pub id: u64,
+    /// Sex (selects the body-segment table rows).
     pub sex: Sex,
+    /// Stature (m).
     pub stature_m: f64,
+    /// Body mass (kg).
     pub body_mass_kg: f64,
     /// Measured thigh, shank and foot lengths (m), each overriding the stature rule.
     pub thigh_m: Option<f64>,
+    /// Measured shank length (m), overriding the stature rule.
     pub shank_m: Option<f64>,
+    /// Measured foot length (m), overriding the stature rule.
     pub foot_m: Option<f64>,
     /// Group label (a column of the subjects file); `None` = the sex.
     pub group: Option<String>,
 }
 
 impl Subject {
+    /// A subject with stature rules for every length, counted in its sex's group.
     pub fn new(id: u64, sex: Sex, stature_m: f64, body_mass_kg: f64) -> Self {
         Subject {
             id,
@@ -89,9 +95,11 @@ impl Subject {
 /// definitions as [`crate::sizing::Requirements`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct JointDemand {
+    /// max |τ| (N·m).
     pub peak_torque_nm: f64,
     /// Time-weighted RMS torque.
     pub rms_torque_nm: f64,
+    /// max |q̇| (rad/s).
     pub peak_speed_radps: f64,
     /// max |τ·q̇|.
     pub peak_power_w: f64,
@@ -100,6 +108,7 @@ pub struct JointDemand {
 /// One subject's result.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SubjectResult {
+    /// The subject.
     pub subject: Subject,
     /// Thigh, shank and foot mass (kg, one side).
     pub segment_mass_kg: [f64; 3],

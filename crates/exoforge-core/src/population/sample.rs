@@ -12,6 +12,7 @@ use serde::Serialize;
 pub struct SplitMix64(u64);
 
 impl SplitMix64 {
+    /// A generator with state `seed`.
     pub fn new(seed: u64) -> Self {
         SplitMix64(seed)
     }
@@ -23,6 +24,7 @@ impl SplitMix64 {
         SplitMix64(a ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(17))
     }
 
+    /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
@@ -58,13 +60,20 @@ pub enum Sampling {
 /// Stature and mass data of one sex, and its log-normal fit.
 #[derive(Clone, Debug, Serialize)]
 pub struct SexModel {
+    /// Where the data come from.
     pub source: String,
+    /// The (stature m, mass kg) rows, for [`Sampling::Empirical`] (not serialised).
     #[serde(skip)]
     pub rows: Vec<(f64, f64)>,
+    /// Number of rows.
     pub n: usize,
+    /// Mean stature (m).
     pub stature_mean_m: f64,
+    /// Sample standard deviation of stature (m).
     pub stature_sd_m: f64,
+    /// Mean of ln(mass / kg).
     pub ln_mass_mean: f64,
+    /// Sample standard deviation of ln(mass / kg).
     pub ln_mass_sd: f64,
     /// Correlation of stature and ln mass.
     pub correlation: f64,
@@ -134,14 +143,18 @@ impl SexModel {
 /// The population: one model per sex present and the share of men.
 #[derive(Clone, Debug, Serialize)]
 pub struct PopulationModel {
+    /// Model of the men, if any.
     pub male: Option<SexModel>,
+    /// Model of the women, if any.
     pub female: Option<SexModel>,
     /// Probability that a subject is male when both sexes are present.
     pub male_share: f64,
+    /// Log-normal fit or bootstrap.
     pub sampling: Sampling,
 }
 
 impl PopulationModel {
+    /// Checks that at least one sex is given and 0 ≤ `male_share` ≤ 1.
     pub fn new(
         male: Option<SexModel>,
         female: Option<SexModel>,

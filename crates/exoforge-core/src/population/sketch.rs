@@ -25,6 +25,7 @@ pub const MIN_INDEXABLE: f64 = 1e-12;
 pub struct Store {
     /// Index of the bucket `counts[0]` counts.
     pub offset: i32,
+    /// Count of each bucket from `offset` on.
     pub counts: Vec<u64>,
 }
 
@@ -74,12 +75,20 @@ impl Store {
 /// Error of a sketch operation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SketchError {
+    /// A relative accuracy outside 1e-6–0.5; holds it.
     #[error("relative accuracy {0}; allowed: 1e-6 ≤ α ≤ 0.5")]
     Accuracy(f64),
+    /// Two sketches of different relative accuracy; holds both.
     #[error("sketches of different relative accuracy ({0} and {1}) cannot be merged")]
     Mismatch(f64, f64),
+    /// Bucket counts that do not add up to the sketch's count (a corrupt file).
     #[error("sketch bucket counts ({buckets}) do not add up to its count ({count})")]
-    Count { buckets: u64, count: u64 },
+    Count {
+        /// Sum of the bucket counts and the zero count (`u64::MAX` on overflow).
+        buckets: u64,
+        /// The sketch's count of values.
+        count: u64,
+    },
 }
 
 /// DDSketch of relative accuracy α (module docs).

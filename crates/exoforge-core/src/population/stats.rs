@@ -33,7 +33,9 @@ pub const RELATIVE_ACCURACY: f64 = 1e-3;
 /// Neumaier's compensated sum: `sum + compensation` carries about twice the precision of `f64`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CompensatedSum {
+    /// The running sum.
     pub sum: f64,
+    /// The accumulated rounding error of the additions.
     pub compensation: f64,
 }
 
@@ -161,6 +163,7 @@ impl Default for Accumulator {
 }
 
 impl Accumulator {
+    /// An empty accumulator (exact values kept until [`EXACT_CAP`]).
     pub fn new() -> Self {
         Accumulator {
             n: 0,
@@ -222,6 +225,7 @@ impl Accumulator {
         Ok(())
     }
 
+    /// Number of finite values added.
     pub fn count(&self) -> u64 {
         self.n
     }
@@ -293,11 +297,17 @@ pub fn percentile_sorted(sorted: &[f64], p: f64) -> f64 {
 /// Summary of one metric: SD is the sample SD (n − 1).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
+    /// Number of values.
     pub n: u64,
+    /// Mean (NaN without values).
     pub mean: f64,
+    /// Sample standard deviation (0 for fewer than two values).
     pub sd: f64,
+    /// Smallest value (NaN without values).
     pub min: f64,
+    /// Largest value (NaN without values).
     pub max: f64,
+    /// Percentiles at the fractions asked for, in their order.
     pub percentiles: Vec<f64>,
 }
 
@@ -305,6 +315,7 @@ pub struct Summary {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "Vec<Accumulator>", into = "Vec<Accumulator>")]
 pub struct GroupStats {
+    /// One accumulator per metric, in [`METRIC_NAMES`] order.
     pub metrics: Vec<Accumulator>,
 }
 
@@ -340,18 +351,21 @@ impl Default for GroupStats {
 }
 
 impl GroupStats {
+    /// Empty accumulators for every metric.
     pub fn new() -> Self {
         GroupStats {
             metrics: vec![Accumulator::new(); METRIC_NAMES.len()],
         }
     }
 
+    /// Add one subject's metric values, in [`METRIC_NAMES`] order (non-finite ones are ignored).
     pub fn push(&mut self, values: &[f64]) {
         for (a, &v) in self.metrics.iter_mut().zip(values) {
             a.push(v);
         }
     }
 
+    /// Merge `other` metric by metric.
     pub fn merge(&mut self, other: &GroupStats) -> Result<(), SketchError> {
         for (a, b) in self.metrics.iter_mut().zip(&other.metrics) {
             a.merge(b)?;
@@ -369,14 +383,18 @@ impl GroupStats {
 /// subjects-file column) and over everyone, and the coverage count of an actuator set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PopulationStats {
+    /// Statistics per group name.
     pub groups: BTreeMap<String, GroupStats>,
+    /// Statistics over every subject.
     pub all: GroupStats,
+    /// Coverage count of the actuator set, if one was given.
     pub coverage: Option<CoverageCounter>,
     /// Subjects whose torques came from the similarity law rather than their own RNEA.
     pub by_similarity: u64,
 }
 
 impl PopulationStats {
+    /// Empty statistics, with `coverage` as the coverage counter.
     pub fn new(coverage: Option<CoverageCounter>) -> Self {
         PopulationStats {
             groups: BTreeMap::new(),
