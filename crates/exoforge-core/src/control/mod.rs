@@ -45,19 +45,29 @@ use thiserror::Error;
 /// Every error of building or running a control scenario; all of them come from the input.
 #[derive(Debug, Error)]
 pub enum ControlError {
+    /// A value outside its allowed range, or a missing or contradictory key.
     #[error("{key} = {value}; allowed: {allowed}")]
     Invalid {
+        /// The key (TOML path).
         key: String,
+        /// The value given, as text.
         value: String,
+        /// What is allowed.
         allowed: String,
     },
+    /// A reference to a name (body, joint, actuator, segment) that does not exist.
     #[error("{what}: unknown {kind} '{name}'; known: {allowed}")]
     Unknown {
+        /// Where the name was given.
         what: String,
+        /// What kind of thing was named.
         kind: &'static str,
+        /// The name given.
         name: String,
+        /// The known names.
         allowed: String,
     },
+    /// Virtual stiffness K not below the SEA spring stiffness k (not passive).
     #[error(
         "joint '{joint}': virtual stiffness K = {virtual_stiffness} N·m/rad is not below the \
          spring stiffness k = {spring_stiffness} N·m/rad. An impedance controller on a \
@@ -67,10 +77,14 @@ pub enum ControlError {
          anyway"
     )]
     Passivity {
+        /// Name of the joint.
         joint: String,
+        /// K (N·m/rad).
         virtual_stiffness: f64,
+        /// k (N·m/rad).
         spring_stiffness: f64,
     },
+    /// Control rate below twice a servo valve's bandwidth.
     #[error(
         "control rate {rate_hz} Hz is below twice the valve bandwidth of joint '{joint}' \
          ({valve_bandwidth_hz} Hz): the controller cannot represent the valve dynamics it \
@@ -78,51 +92,79 @@ pub enum ControlError {
         2.0 * valve_bandwidth_hz
     )]
     SampleRate {
+        /// Control rate (Hz).
         rate_hz: f64,
+        /// Name of the joint.
         joint: String,
+        /// Valve bandwidth (Hz).
         valve_bandwidth_hz: f64,
     },
+    /// A mode too fast for the explicit RK4 step within the allowed number of sub-steps.
     #[error(
         "stiff configuration: the fastest {what} mode is {mode_rad_per_s:e} rad/s; the explicit \
          RK4 step must keep |λ|h ≤ 1, which needs {needed:e} sub-steps per {step_s:e} s step, \
          more than the {allowed} allowed. It comes from {inputs}: soften that mode"
     )]
     Stiff {
+        /// The subsystem: "multibody" or an actuator.
         what: String,
+        /// |λ| of the fastest mode (rad/s).
         mode_rad_per_s: f64,
+        /// The step to be divided (s).
         step_s: f64,
+        /// Sub-steps needed.
         needed: f64,
+        /// Sub-steps allowed.
         allowed: usize,
+        /// The inputs that set the mode.
         inputs: String,
     },
+    /// A run stopped by a numerical failure (a plant step failed or a measurement is not finite).
     #[error(
         "experiment '{experiment}' diverged at t = {time_s:.4} s ({message}): the configuration \
          is numerically or physically unstable; no metrics are reported"
     )]
     Diverged {
+        /// Name of the experiment.
         experiment: String,
+        /// Time of the failure (s).
         time_s: f64,
+        /// What failed.
         message: String,
     },
+    /// The actuator states for rest at the initial pose cannot be found.
     #[error("joint '{joint}': cannot start at rest: {reason}")]
-    Equilibrium { joint: String, reason: String },
+    Equilibrium {
+        /// Name of the joint.
+        joint: String,
+        /// Why.
+        reason: String,
+    },
+    /// Building the multibody model failed.
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),
+    /// The state reduction of the closed chains failed.
     #[error(transparent)]
     Reduction(#[from] reduction::ReductionError),
+    /// A filter parameter is invalid.
     #[error(transparent)]
     Filter(#[from] filters::FilterError),
+    /// An experiment schedule is invalid.
     #[error(transparent)]
     Experiment(#[from] experiment::ExperimentError),
+    /// The PRBS identification failed.
     #[error(transparent)]
     Ident(#[from] ident::IdentError),
+    /// A state-space model is invalid.
     #[error(transparent)]
     Lti(#[from] lti::LtiError),
+    /// The limb's body-segment parameters could not be computed.
     #[error(transparent)]
     Anthropometry(#[from] crate::anthropometry::AnthropometryError),
 }
 
 impl ControlError {
+    /// An [`ControlError::Invalid`] for `key`, `value` and what is `allowed`.
     pub fn invalid(
         key: impl Into<String>,
         value: impl std::fmt::Display,
