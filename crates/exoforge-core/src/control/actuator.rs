@@ -40,12 +40,15 @@ use std::f64::consts::PI;
 
 /// Number of state entries of every actuator.
 pub const STATE_LEN: usize = 5;
+/// An actuator's state vector (module docs: which entries each drive uses).
 pub type ActuatorState = [f64; STATE_LEN];
 
 /// The torsion spring of a series-elastic actuator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spring {
+    /// Spring stiffness k (N·m/rad).
     pub stiffness_nm_per_rad: f64,
+    /// Spring damping c (N·m·s/rad).
     pub damping_nms_per_rad: f64,
     /// Deflection encoder counts per revolution; 0 = ideal (no quantisation).
     pub encoder_counts_per_rev: f64,
@@ -82,7 +85,9 @@ pub enum Orifice {
 /// Hydraulic rotary motor with servo valve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hydraulic {
+    /// Valve bandwidth ω_v/2π (Hz).
     pub valve_bandwidth_hz: f64,
+    /// Valve damping ratio ζ_v.
     pub valve_damping_ratio: f64,
     /// Command at full spool opening U_fs (V).
     pub command_full_scale_v: f64,
@@ -90,7 +95,9 @@ pub struct Hydraulic {
     pub rated_flow_m3_per_s: f64,
     /// Spool overlap δ as a fraction of the stroke: no flow while |x_v| ≤ δ (a deadband).
     pub overlap: f64,
+    /// Flow characteristic.
     pub orifice: Orifice,
+    /// Supply pressure p_s (Pa).
     pub supply_pressure_pa: f64,
     /// Relief setting p_max ≤ p_s (Pa).
     pub max_pressure_pa: f64,
@@ -144,8 +151,11 @@ pub struct Electric {
     pub reflected_inertia_kgm2: f64,
     /// Output torque limit k_t i_max N η (N·m).
     pub torque_limit_nm: f64,
+    /// Current-loop bandwidth ω_c/2π (Hz).
     pub current_loop_bandwidth_hz: f64,
+    /// Viscous friction b at the output (N·m·s/rad).
     pub viscous_friction_nms_per_rad: f64,
+    /// Coulomb friction F_c at the output (N·m).
     pub coulomb_friction_nm: f64,
     /// ω_s of F_c tanh(ω/ω_s) (rad/s).
     pub friction_smoothing_rad_per_s: f64,
@@ -170,21 +180,35 @@ impl Electric {
 pub enum Drive {
     /// Series-elastic actuator with a hydraulic motor side.
     SeaHydraulic {
+        /// The spring to the joint.
         spring: Spring,
+        /// Motor inertia J_m (kg·m²).
         motor_inertia_kgm2: f64,
+        /// Motor viscous damping b_m (N·m·s/rad).
         motor_damping_nms_per_rad: f64,
+        /// Servo valve and motor.
         hydraulic: Hydraulic,
     },
     /// Series-elastic actuator with an electric motor and gearbox on the motor side.
-    SeaElectric { spring: Spring, electric: Electric },
+    SeaElectric {
+        /// The spring to the joint.
+        spring: Spring,
+        /// Motor and gearbox.
+        electric: Electric,
+    },
     /// Electric motor and gearbox directly on the joint.
-    Stiff { electric: Electric },
+    Stiff {
+        /// Motor and gearbox.
+        electric: Electric,
+    },
 }
 
 /// One actuator: its drive and its input dead time. Built by [`Actuator::new`], which
 /// precomputes the constants of [`Actuator::derivative`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Actuator {
+    /// The drive (the constants of [`Actuator::derivative`] are computed from it in
+    /// [`Actuator::new`]).
     pub drive: Drive,
     /// Transport delay t_d of the command (s).
     pub delay_s: f64,
@@ -221,6 +245,8 @@ struct Coefficients {
 }
 
 impl Actuator {
+    /// Precomputes the constants of `drive`; the values are not checked here ([`super::config`]
+    /// validates them).
     pub fn new(drive: Drive, delay_s: f64) -> Self {
         let mut c = Coefficients::default();
         match &drive {
@@ -255,6 +281,7 @@ impl Actuator {
         Self { drive, delay_s, c }
     }
 
+    /// The spring, if the drive is series-elastic.
     pub fn spring(&self) -> Option<&Spring> {
         match &self.drive {
             Drive::SeaHydraulic { spring, .. } | Drive::SeaElectric { spring, .. } => Some(spring),

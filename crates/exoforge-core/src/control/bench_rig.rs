@@ -57,6 +57,7 @@ impl TorqueBench {
         self.substeps
     }
 
+    /// The actuator on the bench.
     pub fn actuator(&self) -> &Actuator {
         &self.actuator
     }

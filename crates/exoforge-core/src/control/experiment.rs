@@ -11,12 +11,16 @@ use serde::Serialize;
 pub struct Move {
     /// Index among the actuated joints.
     pub joint: usize,
+    /// Start of the ramp (s).
     pub start_s: f64,
+    /// Duration of the ramp (s), > 0.
     pub ramp_period_s: f64,
+    /// Change of the joint angle over the ramp (rad).
     pub amplitude_rad: f64,
 }
 
 impl Move {
+    /// End of the ramp (s).
     pub fn end_s(&self) -> f64 {
         self.start_s + self.ramp_period_s
     }
@@ -25,25 +29,41 @@ impl Move {
 /// Position references as sums of cycloidal ramps on top of each joint's start angle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CycloidSchedule {
+    /// Start angle of each actuated joint (rad).
     pub initial_rad: Vec<f64>,
+    /// The moves, sorted by start time.
     pub moves: Vec<Move>,
     per_joint: Vec<Vec<Cycloid>>,
+    /// Length of the experiment (s).
     pub duration_s: f64,
 }
 
+/// An invalid move.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ExperimentError {
+    /// A move of a joint index that does not exist.
     #[error("move {index}: joint index {joint} does not exist ({count} actuated joints)")]
     Joint {
+        /// Index of the move (in start-time order).
         index: usize,
+        /// The joint index given.
         joint: usize,
+        /// Number of actuated joints.
         count: usize,
     },
+    /// A move whose cycloid is invalid (start, ramp period or amplitude).
     #[error("move {index}: {message}")]
-    Cycloid { index: usize, message: String },
+    Cycloid {
+        /// Index of the move (in start-time order).
+        index: usize,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl CycloidSchedule {
+    /// The schedule of `moves` (sorted by start time here) on top of `initial_rad`, lasting
+    /// `duration_s` (s).
     pub fn new(
         initial_rad: Vec<f64>,
         mut moves: Vec<Move>,

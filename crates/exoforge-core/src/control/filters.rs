@@ -25,8 +25,11 @@ fn z_inv(frequency_hz: f64, sample_rate_hz: f64) -> C64 {
 #[derive(Debug, thiserror::Error, PartialEq)]
 #[error("{name} = {value}; allowed: {allowed}")]
 pub struct FilterError {
+    /// Name of the parameter.
     pub name: &'static str,
+    /// The value given.
     pub value: f64,
+    /// What is allowed.
     pub allowed: String,
 }
 
@@ -45,8 +48,11 @@ fn positive(name: &'static str, value: f64) -> Result<f64, FilterError> {
 /// First-order section y/x = (b0 + b1 z⁻¹)/(1 + a1 z⁻¹), transposed direct form II.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FirstOrder {
+    /// Numerator coefficient of z⁰.
     pub b0: f64,
+    /// Numerator coefficient of z⁻¹.
     pub b1: f64,
+    /// Denominator coefficient of z⁻¹ (that of z⁰ is 1).
     pub a1: f64,
     state: f64,
 }
@@ -65,6 +71,7 @@ impl FirstOrder {
         }
     }
 
+    /// One sample: output for input `x`.
     #[inline]
     pub fn step(&mut self, x: f64) -> f64 {
         let y = self.b0 * x + self.state;
@@ -84,6 +91,7 @@ impl FirstOrder {
         (self.b0 + self.b1) / (1.0 + self.a1)
     }
 
+    /// Zero state.
     pub fn reset(&mut self) {
         self.state = 0.0;
     }
@@ -99,7 +107,9 @@ impl FirstOrder {
 /// form II.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Biquad {
+    /// Numerator coefficients b0, b1, b2.
     pub b: [f64; 3],
+    /// Denominator coefficients a1, a2 (a0 = 1).
     pub a: [f64; 2],
     s1: f64,
     s2: f64,
@@ -134,6 +144,7 @@ impl Biquad {
         })
     }
 
+    /// One sample: output for input `x`.
     #[inline]
     pub fn step(&mut self, x: f64) -> f64 {
         let y = self.b[0] * x + self.s1;
@@ -154,11 +165,13 @@ impl Biquad {
         self.s1 = y - self.b[0] * x;
     }
 
+    /// Zero state.
     pub fn reset(&mut self) {
         self.s1 = 0.0;
         self.s2 = 0.0;
     }
 
+    /// Cut-off of the continuous prototype (Hz).
     pub fn cutoff_hz(&self) -> f64 {
         self.cutoff_hz
     }
@@ -194,6 +207,7 @@ pub struct LeadLagParams {
 }
 
 impl LeadLagParams {
+    /// Checks gain and time constants positive and 0 < α < 1.
     pub fn validate(&self) -> Result<(), FilterError> {
         positive("gain", self.gain)?;
         positive("lag_time_constant_s", self.lag_time_constant_s)?;
@@ -242,6 +256,7 @@ pub struct LeadLag {
 }
 
 impl LeadLag {
+    /// The discrete controller at `sample_rate_hz` (Hz), states zero; Err if `params` is invalid.
     pub fn new(params: LeadLagParams, sample_rate_hz: f64) -> Result<Self, FilterError> {
         params.validate()?;
         let h = 1.0 / positive("sample_rate_hz", sample_rate_hz)?;
@@ -256,6 +271,7 @@ impl LeadLag {
         })
     }
 
+    /// The continuous parameters.
     pub fn params(&self) -> &LeadLagParams {
         &self.params
     }
@@ -295,6 +311,7 @@ impl LeadLag {
         self.lead.set_steady(lag, u);
     }
 
+    /// Zero integrator, previous error and lead state.
     pub fn reset(&mut self) {
         self.integral = 0.0;
         self.previous_error = 0.0;
@@ -320,6 +337,7 @@ pub struct FilteredDerivative {
 }
 
 impl FilteredDerivative {
+    /// Cut-off `cutoff_hz` (Hz) at `sample_rate_hz` (Hz), state zero; Err unless both are positive.
     pub fn new(cutoff_hz: f64, sample_rate_hz: f64) -> Result<Self, FilterError> {
         positive("velocity_filter_Hz", cutoff_hz)?;
         let h = 1.0 / positive("sample_rate_hz", sample_rate_hz)?;
@@ -330,6 +348,7 @@ impl FilteredDerivative {
         })
     }
 
+    /// One sample: velocity estimate for `position`.
     #[inline]
     pub fn step(&mut self, position: f64) -> f64 {
         self.section.step(position)
@@ -340,10 +359,12 @@ impl FilteredDerivative {
         self.section.set_steady(position, 0.0);
     }
 
+    /// The discrete response at `frequency_hz` for sample rate `sample_rate_hz`.
     pub fn response(&self, frequency_hz: f64, sample_rate_hz: f64) -> C64 {
         self.section.response(frequency_hz, sample_rate_hz)
     }
 
+    /// The continuous prototype's response s/(1 + s/ω_c) at `frequency_hz`.
     pub fn continuous_response(&self, frequency_hz: f64) -> C64 {
         let s = C64::new(0.0, 2.0 * PI * frequency_hz);
         s / (C64::from(1.0) + s / (2.0 * PI * self.cutoff_hz))
@@ -373,6 +394,7 @@ impl DelayLine {
         self.buffer.fill(value);
     }
 
+    /// Pushes the newest sample `x`, dropping the oldest.
     #[inline]
     pub fn push(&mut self, x: f64) {
         self.head = if self.head + 1 == self.buffer.len() {

@@ -17,10 +17,13 @@ use super::ControlError;
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BandwidthTarget {
+    /// PRBS amplitude (N·m).
     #[serde(rename = "amplitude_Nm")]
     pub amplitude_nm: f64,
+    /// Measured −3 dB bandwidth (Hz).
     #[serde(rename = "bandwidth_3dB_Hz")]
     pub bandwidth_3db_hz: f64,
+    /// Measured −90° bandwidth (Hz).
     #[serde(rename = "bandwidth_90deg_Hz")]
     pub bandwidth_90deg_hz: f64,
 }
@@ -121,9 +124,13 @@ pub fn cost(results: &[BandwidthResult], targets: &[BandwidthTarget]) -> f64 {
 /// The outcome of [`fit`].
 #[derive(Clone, Debug)]
 pub struct FitResult {
+    /// The best parameters found.
     pub parameters: PlantParameters,
+    /// Their cost ([`cost`]).
     pub cost: f64,
+    /// Simulated experiments run by the search.
     pub evaluations: usize,
+    /// The bandwidths of the best parameters at every target amplitude.
     pub results: Vec<BandwidthResult>,
 }
 

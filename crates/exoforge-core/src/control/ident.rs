@@ -47,16 +47,23 @@ const TAPS: [&[u32]; 19] = [
     &[20, 17],
 ];
 
+/// Invalid identification settings or data.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum IdentError {
+    /// A PRBS order outside 2–20 bits; holds it.
     #[error("prbs_order = {0}; allowed: 2 to 20 bits")]
     Order(u32),
+    /// A parameter outside its allowed range.
     #[error("{name} = {value}; allowed: {allowed}")]
     Parameter {
+        /// Name of the parameter.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// What is allowed.
         allowed: &'static str,
     },
+    /// Input and output lengths differ or are not a whole number of periods.
     #[error("input and output lengths differ or are not a whole number of periods")]
     Length,
 }
@@ -89,14 +96,18 @@ pub trait SisoSystem {
 /// An estimated frequency response.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FrequencyResponse {
+    /// Frequencies of the estimate (Hz), ascending.
     pub frequency_hz: Vec<f64>,
+    /// |Ĥ| at each frequency (output per input).
     pub gain: Vec<f64>,
     /// Unwrapped phase (deg).
     pub phase_deg: Vec<f64>,
+    /// Coherence γ² at each frequency, 0–1.
     pub coherence: Vec<f64>,
 }
 
 impl FrequencyResponse {
+    /// 20 log₁₀ |Ĥ| (dB) at each frequency.
     pub fn gain_db(&self) -> impl Iterator<Item = f64> + '_ {
         self.gain.iter().map(|g| 20.0 * g.log10())
     }
@@ -274,17 +285,20 @@ pub fn estimate_response(
 /// Settings of a PRBS experiment.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PrbsSettings {
+    /// PRBS register order n (period 2ⁿ − 1 samples), 2–20.
     pub order: u32,
     /// Periods recorded and averaged (the paper: 5).
     pub periods: usize,
     /// Periods run first and discarded (the transient).
     pub transient_periods: usize,
+    /// Sample rate of the sequence (Hz).
     pub sample_rate_hz: f64,
     /// Highest frequency kept in the estimate (Hz).
     pub max_frequency_hz: f64,
 }
 
 impl PrbsSettings {
+    /// Checks the order (2–20), at least one recorded period and a positive sample rate.
     pub fn validate(&self) -> Result<(), IdentError> {
         if !(2..=20).contains(&self.order) {
             return Err(IdentError::Order(self.order));
@@ -306,6 +320,7 @@ impl PrbsSettings {
         Ok(())
     }
 
+    /// Length of the whole experiment, transient included (s).
     pub fn duration_s(&self) -> f64 {
         ((1usize << self.order) - 1) as f64 * (self.periods + self.transient_periods) as f64
             / self.sample_rate_hz
@@ -354,11 +369,15 @@ pub fn prbs_experiment<S: SisoSystem + ?Sized>(
 /// Bandwidths of one amplitude (Table III layout).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BandwidthResult {
+    /// PRBS amplitude (N·m).
     pub amplitude_nm: f64,
+    /// Lowest frequency where the gain falls to −3 dB (Hz); `None` if it never does.
     pub bandwidth_3db_hz: Option<f64>,
+    /// Lowest frequency where the phase reaches −90° (Hz); `None` if it never does.
     pub bandwidth_90deg_hz: Option<f64>,
     /// Mean coherence up to the −3 dB bandwidth (or the whole estimate).
     pub mean_coherence: f64,
+    /// The estimated frequency response.
     pub response: FrequencyResponse,
 }
 

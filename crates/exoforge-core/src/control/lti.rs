@@ -13,20 +13,27 @@ type C64 = Complex<f64>;
 /// ẋ = A x + B u, y = C x (single input, single output).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContinuousSs {
+    /// State matrix A (n × n).
     pub a: DMatrix<f64>,
+    /// Input vector B (n).
     pub b: DVector<f64>,
+    /// Output row C (n entries): y = C x.
     pub c: DVector<f64>,
 }
 
+/// Invalid model input.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LtiError {
+    /// A transfer function that cannot be realised (holds the reason).
     #[error("transfer function: {0}")]
     TransferFunction(String),
+    /// Matrices of inconsistent shapes or order 0 (holds the shapes).
     #[error("state-space model: {0}")]
     Shape(String),
 }
 
 impl ContinuousSs {
+    /// Number of states n.
     pub fn order(&self) -> usize {
         self.b.len()
     }
@@ -83,6 +90,7 @@ impl ContinuousSs {
         Ok(Self { a, b, c })
     }
 
+    /// Checks A is n × n, C has n entries and n > 0.
     pub fn check(&self) -> Result<(), LtiError> {
         let n = self.b.len();
         if self.a.shape() != (n, n) || self.c.len() != n || n == 0 {
@@ -158,10 +166,12 @@ pub struct DiscreteSs {
 }
 
 impl DiscreteSs {
+    /// Number of states.
     pub fn order(&self) -> usize {
         self.x.len()
     }
 
+    /// Sample period h (s).
     pub fn sample_period_s(&self) -> f64 {
         self.h
     }
@@ -191,14 +201,17 @@ impl DiscreteSs {
         std::mem::swap(&mut self.x, &mut self.scratch);
     }
 
+    /// The current state.
     pub fn state(&self) -> &[f64] {
         &self.x
     }
 
+    /// Sets the state to `x` (panics unless `x` has [`DiscreteSs::order`] entries).
     pub fn set_state(&mut self, x: &[f64]) {
         self.x.copy_from_slice(x);
     }
 
+    /// Zero state.
     pub fn reset(&mut self) {
         self.x.fill(0.0);
     }

@@ -47,22 +47,36 @@ impl Default for MetricSettings {
 /// Metrics of one move.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MoveMetrics {
+    /// Index of the moving joint among the actuated joints.
     pub joint: usize,
+    /// Start of the move (s).
     pub start_s: f64,
+    /// max |e| over the move's window (rad).
     pub tracking_error_rad: f64,
+    /// Overshoot past the end value, signed (% of |h|; negative: never reached).
     pub overshoot_pct: f64,
+    /// |mean e| over the last `tail_s` of the window (rad).
     pub static_error_rad: f64,
+    /// Time from the end of the ramp until |e − e_static| stays in the band (s); `None` if it never
+    /// does.
     pub settling_time_s: Option<f64>,
 }
 
 /// Table V row set of one joint.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointMetrics {
+    /// Name of the joint.
     pub joint: String,
+    /// Largest tracking error of its moves (rad).
     pub tracking_error_rad: f64,
+    /// Overshoot of largest magnitude of its moves, signed (%).
     pub overshoot_pct: f64,
+    /// Largest static error of its moves (rad).
     pub static_error_rad: f64,
+    /// Longest settling time of its moves (s); `None` if any move does not settle.
     pub settling_time_s: Option<f64>,
+    /// Largest coupling error from other joints' moves while its reference is constant (rad);
+    /// `None` if there was none.
     pub coupling_error_rad: Option<f64>,
     /// Name of the joint whose move caused the largest coupling error.
     pub coupling_from: Option<String>,
@@ -176,6 +190,7 @@ pub fn tracking_metrics(
 /// what is left of it with the compensation on.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GravityResidual {
+    /// Angle of each actuated joint at the pose (rad).
     pub pose_rad: Vec<f64>,
     /// G_r(q₀) per actuated joint: what the user would hold without compensation (N·m).
     pub gravity_torque_nm: Vec<f64>,

@@ -21,6 +21,7 @@ pub struct JointSafety {
     /// Jam: the torque error |τ_ref − τ_meas| stays above `jam_torque_error_nm` for longer than
     /// `jam_time_s` (the actuator cannot deliver what is asked: a seized motor, a blocked line).
     pub jam_torque_error_nm: Option<f64>,
+    /// Duration of the torque error that counts as a jam (s).
     pub jam_time_s: f64,
 }
 
@@ -28,35 +29,52 @@ pub struct JointSafety {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "cause", rename_all = "snake_case")]
 pub enum TripCause {
+    /// |τ_meas| above [`JointSafety::max_torque_nm`].
     TorqueLimit {
+        /// The measured torque (N·m).
         torque_nm: f64,
+        /// The limit (N·m).
         limit_nm: f64,
     },
+    /// |τ_meas · q̇| above [`JointSafety::max_power_w`].
     PowerLimit {
+        /// The measured power (W).
         power_w: f64,
+        /// The limit (W).
         limit_w: f64,
     },
+    /// The measured angle outside [`JointSafety::range_rad`].
     RangeLimit {
+        /// The measured angle (rad).
         angle_rad: f64,
+        /// Lower end of the range (rad).
         lower_rad: f64,
+        /// Upper end of the range (rad).
         upper_rad: f64,
     },
+    /// The torque error stayed above its limit for longer than the jam time.
     Jam {
+        /// The torque error τ_ref − τ_meas at the trip (N·m, signed).
         torque_error_nm: f64,
+        /// How long it stayed above the limit (s).
         duration_s: f64,
     },
     /// The controller missed its heartbeat for longer than the timeout.
     Watchdog {
+        /// Time without a heartbeat (s).
         silent_s: f64,
+        /// The timeout (s).
         timeout_s: f64,
     },
     /// A measurement or the state became non-finite, or the dynamics failed.
     NumericalFailure {
+        /// What failed.
         message: String,
     },
 }
 
 impl TripCause {
+    /// One line for reports: the cause with its value and limit.
     pub fn describe(&self) -> String {
         match self {
             TripCause::TorqueLimit {
@@ -93,8 +111,12 @@ impl TripCause {
 /// A latched stop: when, which joint (None: the whole controller) and why.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SafetyTrip {
+    /// Time of the trip (s).
     pub time_s: f64,
+    /// Name of the joint that tripped; `None` for the whole controller (watchdog, numerical
+    /// failure).
     pub joint: Option<String>,
+    /// Why.
     #[serde(flatten)]
     pub cause: TripCause,
 }

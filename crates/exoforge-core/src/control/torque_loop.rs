@@ -24,6 +24,7 @@ use super::lti::DiscreteSs;
 /// The Smith predictor's parts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SmithPredictor {
+    /// The estimated plant P̂_mot without delay, discretised at the controller sample period.
     pub model: DiscreteSs,
     /// Estimated delay in samples d̂ (fractional: linear interpolation).
     pub delay_samples: f64,
@@ -69,6 +70,8 @@ pub struct TorqueLoop {
 }
 
 impl TorqueLoop {
+    /// The controller with `params` at `sample_rate_hz` (Hz), an optional Smith predictor and the
+    /// command saturation ±`command_limit` (V or N·m).
     pub fn new(
         params: LeadLagParams,
         sample_rate_hz: f64,
@@ -84,10 +87,12 @@ impl TorqueLoop {
         })
     }
 
+    /// Whether the loop has a Smith predictor.
     pub fn has_smith_predictor(&self) -> bool {
         self.smith.is_some()
     }
 
+    /// The lead-lag controller.
     pub fn controller(&self) -> &LeadLag {
         &self.controller
     }
