@@ -17,8 +17,12 @@ use thiserror::Error;
 /// sagittal rotation (about the medio-lateral axis).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MassElement {
+    /// Mass (kg).
     pub mass_kg: f64,
+    /// CoM position along the segment's long axis from its proximal joint (m; module docs).
     pub along_m: f64,
+    /// CoM offset perpendicular to the long axis, 90° counter-clockwise seen from the right (m;
+    /// module docs).
     pub normal_m: f64,
     /// Moment of inertia about the part's CoM and the medio-lateral axis (kg·m²); the other two
     /// principal moments are taken equal to it.
@@ -29,17 +33,21 @@ pub struct MassElement {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Mount {
+    /// The segment proximal to the joint (the parent).
     Proximal,
+    /// The segment distal to the joint (the child).
     Distal,
 }
 
 /// An actuator at a driven joint.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Actuator {
+    /// Name of the driven joint.
     pub joint: String,
     /// Housing (motor + gearbox) mass and placement, on `mount`'s segment, positions measured
     /// from the joint centre in that segment's axes.
     pub body: MassElement,
+    /// Which segment of the joint carries the housing.
     pub mount: Mount,
     /// Inertia seen at the joint from the drivetrain's moving parts (kg·m²), added to H(q)ᵢᵢ as
     /// joint armature: (J_rotor + J_gear,input)·N² for a motor with a gear ratio N.
@@ -74,29 +82,42 @@ impl Default for DriveRole {
 /// The exoskeleton: frame parts, actuators and a payload.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Exoskeleton {
+    /// Name of the exoskeleton (reports).
     pub name: String,
     /// Frame (tubes, cuffs, straps) per segment, keyed by segment name.
     pub frames: Vec<(String, MassElement)>,
+    /// The actuators, one per driven joint.
     pub actuators: Vec<Actuator>,
     /// Payload on the root segment (trunk / pelvis): `along_m` is height above the first joint,
     /// `normal_m` anterior offset.
     pub payload: Option<MassElement>,
 }
 
+/// Invalid exoskeleton description; each names the item, the value and what is allowed.
 #[derive(Debug, Error, PartialEq)]
 pub enum ExoskeletonError {
+    /// A segment or joint name the chain does not have.
     #[error("{what}: unknown {kind} '{name}'; the chain has: {allowed}")]
     Unknown {
+        /// The item with the name.
         what: String,
+        /// `segment` or `joint`.
         kind: &'static str,
+        /// The name given.
         name: String,
+        /// The chain's names of that kind.
         allowed: String,
     },
+    /// A mass, inertia or position outside its range or not finite.
     #[error("{what}: {field} = {value}; allowed: {allowed}")]
     OutOfRange {
+        /// The item.
         what: String,
+        /// Name of the field.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// What is allowed.
         allowed: &'static str,
     },
 }
@@ -193,6 +214,7 @@ impl Exoskeleton {
         e
     }
 
+    /// Total mass (kg): frames, actuator housings and payload.
     pub fn mass_kg(&self) -> f64 {
         self.frames.iter().map(|(_, f)| f.mass_kg).sum::<f64>()
             + self.actuators.iter().map(|a| a.body.mass_kg).sum::<f64>()

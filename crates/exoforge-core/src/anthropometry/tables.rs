@@ -14,6 +14,7 @@ use super::{RowSex, Segment};
 pub struct BundledRow {
     /// The segment name as printed by the source (e.g. `"Head 2"`, `"Leg"`).
     pub label: &'static str,
+    /// The segment.
     pub segment: Segment,
     /// 1 = the primary endpoint definition; 2, 3, … = the alternative endpoints numbered as in
     /// the source file (`"Head 2"` = VERT–CERV).
@@ -21,7 +22,9 @@ pub struct BundledRow {
     /// The endpoint from which the centre of mass is measured (de Leva: the cranial one for
     /// head and trunk parts, the proximal one for the limbs; Dempster/Winter: as listed).
     pub proximal_endpoint: &'static str,
+    /// The endpoint at the other end of the segment length.
     pub distal_endpoint: &'static str,
+    /// The sex the row applies to.
     pub sex: RowSex,
     /// Segment mass / body mass.
     pub mass_fraction_of_body: f64,
@@ -144,11 +147,15 @@ pub const DE_LEVA_1996_MEAN_STATURE_MALE_MM: f64 = 1741.0;
 /// A mean segment length of de Leva (1996) Table 4 (mm) for both samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DeLevaMeanLength {
+    /// The segment.
     pub segment: Segment,
     /// Endpoints of the length (the primary, variant-1, definition of the segment).
     pub proximal_endpoint: &'static str,
+    /// Endpoint at the other end of the length.
     pub distal_endpoint: &'static str,
+    /// Mean length of the female sample (mm).
     pub female_mm: f64,
+    /// Mean length of the male sample (mm).
     pub male_mm: f64,
 }
 
@@ -270,8 +277,11 @@ pub const DEMPSTER_WINTER_2009_ROWS: &[BundledRow] = &[
 /// A segment length as a fraction of stature H with its source.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LengthFraction {
+    /// The segment.
     pub segment: Segment,
+    /// Segment length / stature.
     pub fraction_of_stature: f64,
+    /// Where the fraction comes from.
     pub source: &'static str,
 }
 

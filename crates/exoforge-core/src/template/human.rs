@@ -37,14 +37,19 @@ impl FootGeometry {
     }
 }
 
+/// Errors building a human chain.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum HumanChainError {
+    /// The subject's table lacks a segment the chain needs.
     #[error(
         "the body-segment table '{table}' has no {segment} segment, which the {limb} chain needs"
     )]
     MissingSegment {
+        /// Name of the table.
         table: String,
+        /// The missing segment.
         segment: &'static str,
+        /// The chain that needs it (`leg` or `arm`).
         limb: &'static str,
     },
 }

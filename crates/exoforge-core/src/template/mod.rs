@@ -24,6 +24,7 @@ use serde::Serialize;
 /// axes: x anterior, y up, z lateral).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SegmentSpec {
+    /// Segment name (`pelvis`, `thigh`, …).
     pub name: String,
     /// Human segment and everything strapped to it, each part in segment coordinates.
     pub parts: Vec<Part>,
@@ -36,7 +37,9 @@ pub struct SegmentSpec {
 /// payload.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Part {
+    /// What the part is, for reports (e.g. `human foot`).
     pub label: String,
+    /// Mass (kg).
     pub mass_kg: f64,
     /// Centre of mass in segment coordinates (m).
     pub com_m: [f64; 3],
@@ -56,6 +59,7 @@ impl Part {
 }
 
 impl SegmentSpec {
+    /// A segment without parts whose distal joint is at `distal_joint_m` (m).
     pub fn new(name: impl Into<String>, distal_joint_m: Vec3) -> Self {
         Self {
             name: name.into(),
@@ -64,6 +68,7 @@ impl SegmentSpec {
         }
     }
 
+    /// Adds `part`.
     pub fn with_part(mut self, part: Part) -> Self {
         self.parts.push(part);
         self
@@ -85,6 +90,7 @@ impl SegmentSpec {
 /// A joint between consecutive segments of a chain.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointSpec {
+    /// Joint name (`hip`, `knee`, …).
     pub name: String,
     /// +1 if a positive angle rotates the distal segment about +z, −1 about −z.
     pub axis_sign: f64,
@@ -96,8 +102,11 @@ pub struct JointSpec {
 /// `joints[k]` connects `segments[k]` to `segments[k + 1]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SagittalChain {
+    /// Name of the chain (messages).
     pub name: String,
+    /// Segments, proximal to distal.
     pub segments: Vec<SegmentSpec>,
+    /// Joints, `joints[k]` between `segments[k]` and `segments[k + 1]`.
     pub joints: Vec<JointSpec>,
 }
 
@@ -122,14 +131,20 @@ pub enum ChainRoot {
 /// Names of the base joints of [`ChainRoot::PlanarFloating`], in model order.
 pub const PLANAR_BASE_JOINTS: [&str; 3] = ["base_x", "base_y", "base_rz"];
 
+/// Invalid chain.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum TemplateError {
+    /// The joint count is not the segment count − 1 (or there are fewer than two segments).
     #[error("chain '{name}': {segments} segments need {} joints, found {joints}", segments - 1)]
     JointCount {
+        /// Name of the chain.
         name: String,
+        /// Number of segments.
         segments: usize,
+        /// Number of joints.
         joints: usize,
     },
+    /// The multibody model could not be built.
     #[error(transparent)]
     Model(#[from] ModelError),
 }
@@ -153,6 +168,7 @@ impl SagittalChain {
             .fold(Vec3::zeros(), |p, s| p + s.distal_joint_m)
     }
 
+    /// The segment named `name`, if any.
     pub fn segment(&self, name: &str) -> Option<&SegmentSpec> {
         self.segments.iter().find(|s| s.name == name)
     }
