@@ -436,7 +436,7 @@ pub struct ExperimentConfig {
     /// Rest before the first move (s), 0–60; default 1.
     #[serde(default = "one")]
     pub settle_s: f64,
-    /// Hold after each ramp (s), up to 60.
+    /// Hold after each ramp (s), 0 < hold ≤ 60.
     pub hold_s: f64,
     /// Amplitude of each joint's move (rad), by actuated joint name; 0 skips the joint.
     pub amplitude_rad: BTreeMap<String, f64>,
@@ -487,7 +487,7 @@ fn default_transient() -> usize {
 pub struct GravityCheckConfig {
     /// Poses, each a map joint → angle (rad); joints not given stay at their initial angle.
     pub poses: Vec<BTreeMap<String, f64>>,
-    /// How long each pose is held (s), up to 60.
+    /// How long each pose is held (s), 0 < hold ≤ 60.
     pub hold_s: f64,
 }
 
