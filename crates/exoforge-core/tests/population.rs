@@ -263,3 +263,24 @@ fn impossible_subjects_are_errors_not_panics() {
         assert!(e.contains("subject 9"), "{e}");
     }
 }
+
+/// Data the log-normal fit cannot sample from are refused, or sampled without a hang: statures
+/// in centimetres are refused by row with the allowed range (every draw would have fallen outside
+/// it and the sampler looped for ever); rows without spread (a correlation of 0/0) give their
+/// one value.
+#[test]
+fn degenerate_or_mis_scaled_population_data_neither_hang_nor_pass_silently() {
+    let cm = SexModel::fit("cm.csv", vec![(175.0, 80.0), (180.0, 85.0), (165.0, 60.0)]);
+    let e = cm.unwrap_err();
+    assert!(
+        e.contains("cm.csv") && e.contains("row 0") && e.contains("0.5 to 2.5 m"),
+        "{e}"
+    );
+    let same = SexModel::fit("same", vec![(1.8, 80.0); 5]).unwrap();
+    assert_eq!(same.correlation, 0.0);
+    let model = PopulationModel::new(Some(same), None, 1.0, Sampling::LogNormal).unwrap();
+    for index in 0..100 {
+        let s = model.sample(7, index);
+        assert!((s.stature_m - 1.8).abs() < 1e-12 && (s.body_mass_kg - 80.0).abs() < 1e-9);
+    }
+}

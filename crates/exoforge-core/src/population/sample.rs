@@ -57,6 +57,11 @@ pub enum Sampling {
     Empirical,
 }
 
+/// Statures a subject may have (m): the range the anthropometry is valid in.
+pub const STATURE_RANGE_M: std::ops::RangeInclusive<f64> = 0.5..=2.5;
+/// Body masses a subject may have (kg).
+pub const MASS_RANGE_KG: std::ops::RangeInclusive<f64> = 20.0..=400.0;
+
 /// Stature and mass data of one sex, and its log-normal fit.
 #[derive(Clone, Debug, Serialize)]
 pub struct SexModel {
@@ -90,10 +95,11 @@ impl SexModel {
         }
         if let Some(i) = rows
             .iter()
-            .position(|(h, m)| !(h.is_finite() && m.is_finite() && *h > 0.0 && *m > 0.0))
+            .position(|&(h, m)| !(STATURE_RANGE_M.contains(&h) && MASS_RANGE_KG.contains(&m)))
         {
+            let (h, m) = rows[i];
             return Err(format!(
-                "{source}: row {i} has a non-positive stature or mass"
+                "{source}: row {i} has stature {h} m, mass {m} kg; allowed: stature 0.5 to 2.5 m, mass 20 to 400 kg (statures in metres, masses in kilograms)"
             ));
         }
         let n = rows.len() as f64;
@@ -115,7 +121,12 @@ impl SexModel {
             stature_sd_m: sh,
             ln_mass_mean: ml,
             ln_mass_sd: sl,
-            correlation: shl / (shh.sqrt() * sll.sqrt()),
+            // No spread in one of them (all rows equal): no correlation to speak of.
+            correlation: if shh > 0.0 && sll > 0.0 {
+                shl / (shh.sqrt() * sll.sqrt())
+            } else {
+                0.0
+            },
         })
     }
 
@@ -131,8 +142,9 @@ impl SexModel {
                 let h = self.stature_mean_m + self.stature_sd_m * z1;
                 let l = self.ln_mass_mean + self.ln_mass_sd * (r * z1 + (1.0 - r * r).sqrt() * z2);
                 let m = l.exp();
-                // Keep draws inside the anthropometry's valid range (a tail of ~1e-9).
-                if h > 0.5 && h <= 2.5 && m > 20.0 && m <= 400.0 {
+                // Keep draws inside the anthropometry's valid range (a tail of ~1e-9; the fit's
+                // rows lie inside it, so a draw is accepted with a fair probability).
+                if STATURE_RANGE_M.contains(&h) && MASS_RANGE_KG.contains(&m) {
                     return (h, m);
                 }
             },
