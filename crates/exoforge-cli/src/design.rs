@@ -380,8 +380,7 @@ fn summary(d: &DesignRun) -> Report {
     ));
     let finals = d.final_evaluations();
     for (k, j) in d.model.joints.iter().enumerate() {
-        let p = &d.with_design[k];
-        let req = p.requirements();
+        let req = &d.requirements[k].with_design;
         let sel = &out.iterations[out.verified_in].selections[k];
         let c = out.design[k];
         let e = finals[k];
@@ -479,7 +478,7 @@ fn summary(d: &DesignRun) -> Report {
                 top.join("; ")
             )
         });
-        let bare = d.without_actuators[k].requirements();
+        let bare = &d.requirements[k].without_actuators;
         r.note(format!(
             "{}: peak torque {:.2} N·m without actuators → {:.2} N·m with the chosen ones (RMS {:.2} → {:.2} N·m); without any exoskeleton {:.2} N·m",
             j.name,
@@ -487,7 +486,7 @@ fn summary(d: &DesignRun) -> Report {
             req.peak_torque_nm,
             bare.rms_torque_nm,
             req.rms_torque_nm,
-            d.bare[k].requirements().peak_torque_nm
+            d.requirements[k].bare.peak_torque_nm
         ));
         if let Some(c) = c {
             let derived = d.parts.derived_figures(&c);
@@ -566,7 +565,7 @@ fn compare_report(d: &DesignRun, comparisons: &[Comparison]) -> Report {
     r.note("each compared design carries its own mass on the model (one pass: a fixed design's mass does not depend on the demand); every check against that demand");
     let finals = d.final_evaluations();
     for (k, j) in d.model.joints.iter().enumerate() {
-        let req = d.with_design[k].requirements();
+        let req = &d.requirements[k].with_design;
         let chosen_failing = finals[k].map(|e| summary_failing(&e)).unwrap_or_default();
         r.push(vec![
             j.name.clone().into(),

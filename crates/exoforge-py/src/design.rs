@@ -22,7 +22,7 @@ fn rows(d: &DesignRun, finals: &[Option<Evaluation>]) -> Vec<Value> {
         .iter()
         .enumerate()
         .map(|(k, j)| {
-            let req = d.with_design[k].requirements();
+            let req = &d.requirements[k].with_design;
             let sel = &out.iterations[out.verified_in].selections[k];
             let c = out.design[k];
             let e = finals[k].as_ref();

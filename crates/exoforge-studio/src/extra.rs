@@ -357,7 +357,7 @@ pub fn design_csv(d: &DesignRun) -> String {
     let q = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
     let mut out = String::from("joint,peak_torque_Nm,rms_torque_Nm,peak_speed_radps,peak_power_W,motor,gearbox,ratio,mass_kg,price,min_margin\n");
     for (k, j) in d.model.joints.iter().enumerate() {
-        let r = d.with_design[k].requirements();
+        let r = &d.requirements[k].with_design;
         let c = d.outcome.design[k];
         let f = |v: Option<f64>| {
             v.filter(|x| x.is_finite())

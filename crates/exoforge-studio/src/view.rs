@@ -481,7 +481,7 @@ pub fn design_panel(d: &DesignRun) -> String {
     );
     s += "<table id=\"chosen\" class=\"data\"><thead><tr><th>joint</th><th>motor</th><th>gearbox</th><th>ratio (–)</th><th>mass (kg)</th><th>price (catalog currency)</th><th>smallest margin (–)</th><th>limiting check</th><th>peak torque (N·m)</th><th>RMS torque (N·m)</th><th>peak speed (rad/s)</th><th>candidates (–)</th><th>passing (–)</th></tr></thead><tbody>";
     for (k, j) in d.model.joints.iter().enumerate() {
-        let req = d.with_design[k].requirements();
+        let req = &d.requirements[k].with_design;
         let sel = &it.selections[k];
         let (motor, gearbox) = match out.design[k] {
             Some(c) => (

@@ -60,7 +60,7 @@ pub fn report(d: &DesignRun, ratio: f64) -> Result<Report, CliError> {
     let finals = d.final_evaluations();
     let mut meta = Vec::new();
     for (k, (j, p)) in m.joints.iter().zip(&paper.picks).enumerate() {
-        let req = d.with_design[k].requirements();
+        let req = &d.requirements[k].with_design;
         let dynamic = out.design[k];
         let under = match &p.failed_under_dynamic_checks {
             None => "—".to_string(),

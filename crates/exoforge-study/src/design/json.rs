@@ -84,7 +84,6 @@ pub fn metadata(d: &DesignRun) -> Map<String, Value> {
         .enumerate()
         .map(|(k, j)| {
             let sel = &out.iterations[out.verified_in].selections[k];
-            let p = &d.with_design[k];
             let cand = |c: &Candidate| {
                 json!({
                     "name": d.parts.candidate_name(c),
@@ -100,9 +99,9 @@ pub fn metadata(d: &DesignRun) -> Map<String, Value> {
                 "joint": j.name,
                 "assistance_fraction": j.assistance_fraction,
                 "safety_factor": j.safety_factor,
-                "requirements": requirements_json(&p.requirements()),
-                "requirements_without_actuators": requirements_json(&d.without_actuators[k].requirements()),
-                "requirements_without_exoskeleton": requirements_json(&d.bare[k].requirements()),
+                "requirements": requirements_json(&d.requirements[k].with_design),
+                "requirements_without_actuators": requirements_json(&d.requirements[k].without_actuators),
+                "requirements_without_exoskeleton": requirements_json(&d.requirements[k].bare),
                 "chosen": out.design[k].map(|c| {
                     let mut v = cand(&c);
                     if let Some(e) = finals[k] {

@@ -27,7 +27,7 @@ use exoforge_core::motion::Side;
 use exoforge_core::sizing::checks::{envelope_at, operating_points};
 use exoforge_core::sizing::{
     mass_feedback, ratio_study, Candidate, Evaluation, JointProfile, LoopOutcome, MotorDemand,
-    RankBy, RatioStudy, RatioStudyOptions, Settings,
+    RankBy, RatioStudy, RatioStudyOptions, Requirements, Settings,
 };
 use exoforge_io::design_toml::DesignFile;
 use rayon::prelude::*;
@@ -192,6 +192,17 @@ impl DesignOptions {
     }
 }
 
+/// One joint's requirements (peaks, RMS, work, …) of the three demands of a design run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DemandRequirements {
+    /// With no exoskeleton ([`DesignRun::bare`]).
+    pub bare: Requirements,
+    /// With the exoskeleton, no actuators ([`DesignRun::without_actuators`]).
+    pub without_actuators: Requirements,
+    /// With the final design on the model ([`DesignRun::with_design`]).
+    pub with_design: Requirements,
+}
+
 /// Everything a design run produced.
 pub struct DesignRun {
     /// The design joints, holding posture and exoskeleton on the prepared study.
@@ -208,6 +219,8 @@ pub struct DesignRun {
     pub without_actuators: Vec<JointProfile>,
     /// Demand with the final design on the model (iteration `outcome.verified_in`).
     pub with_design: Vec<JointProfile>,
+    /// Per joint, the requirements of the three demands, computed once for every front end.
+    pub requirements: Vec<DemandRequirements>,
     /// Per joint, per motor that needs a gearbox.
     pub ratio_studies: Vec<Vec<RatioStudy>>,
     /// The options the run was made with.
@@ -316,6 +329,13 @@ pub fn run_design(
                 .collect()
         })
         .collect();
+    let requirements = (0..with_design.len())
+        .map(|k| DemandRequirements {
+            bare: bare[k].requirements(),
+            without_actuators: without_actuators[k].requirements(),
+            with_design: with_design[k].requirements(),
+        })
+        .collect();
     progress(10, 10, "done");
     Ok(DesignRun {
         model,
@@ -325,6 +345,7 @@ pub fn run_design(
         bare,
         without_actuators,
         with_design,
+        requirements,
         ratio_studies,
         options,
         elapsed_s: start.elapsed().as_secs_f64(),
