@@ -30,19 +30,27 @@ pub enum JointKind {
 /// Optional position/effort/velocity limits of a joint (SI units of the joint).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize)]
 pub struct JointLimits {
+    /// Lower position limit of q (rad or m); `None` = unbounded.
     pub lower: Option<f64>,
+    /// Upper position limit of q (rad or m); `None` = unbounded.
     pub upper: Option<f64>,
+    /// Largest magnitude of the generalised force (N·m or N); `None` = unlimited.
     pub effort: Option<f64>,
+    /// Largest magnitude of q̇ (rad/s or m/s); `None` = unlimited.
     pub velocity: Option<f64>,
 }
 
 /// A one-DoF joint between a body and its parent.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// Joint name, unique among the model's joints.
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointKind,
     /// Unit axis in the joint (= child body) frame.
     pub axis: Vec3,
+    /// Position/effort/velocity limits; carried with the model, not enforced by the kinematics
+    /// and dynamics algorithms.
     pub limits: JointLimits,
     /// Armature (kg·m² or kg): rotor/reflected inertia added to H(q)ᵢᵢ.
     pub armature: f64,
@@ -52,9 +60,13 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// A revolute joint named `name` about `axis` (joint frame; normalised by
+    /// [`ModelBuilder::add_body`]), without limits or armature.
     pub fn revolute(name: impl Into<String>, axis: Vec3) -> Self {
         Self::new(name, JointKind::Revolute, axis)
     }
+    /// A prismatic joint named `name` along `axis` (joint frame; normalised by
+    /// [`ModelBuilder::add_body`]), without limits or armature.
     pub fn prismatic(name: impl Into<String>, axis: Vec3) -> Self {
         Self::new(name, JointKind::Prismatic, axis)
     }
@@ -68,10 +80,14 @@ impl Joint {
             aligned_axis: None,
         }
     }
+    /// Sets the armature (kg·m² for revolute, kg for prismatic joints), added to H(q)ᵢᵢ and,
+    /// as armature·q̈ᵢ, to the inverse-dynamics τᵢ; [`ModelBuilder::add_body`] requires it
+    /// finite and ≥ 0.
     pub fn with_armature(mut self, armature: f64) -> Self {
         self.armature = armature;
         self
     }
+    /// Sets the joint limits (see [`Joint::limits`]).
     pub fn with_limits(mut self, limits: JointLimits) -> Self {
         self.limits = limits;
         self
@@ -151,7 +167,9 @@ pub type BodyId = usize;
 /// URDF link, a marker, an attachment point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
+    /// Frame name, unique among the model's bodies and frames.
     pub name: String,
+    /// The body the frame is attached to; `None` for the world.
     pub body: Option<BodyId>,
     /// ᶠX_body: transform from the body frame into this frame.
     pub placement: Transform,
@@ -160,27 +178,49 @@ pub struct Frame {
 /// Errors while building a model.
 #[derive(Debug, Error, PartialEq)]
 pub enum ModelError {
+    /// The name (given) is already taken: a body or frame name by a body or frame, or a joint
+    /// name by a joint (bodies and frames share one namespace, joints have their own).
     #[error("duplicate name '{0}': body, joint and frame names must be unique")]
     DuplicateName(String),
     #[error("'{name}': parent index {parent} does not exist (only {count} bodies so far)")]
+    /// The parent index of a body or frame does not name a body added before it.
     UnknownParent {
+        /// Name of the body or frame being added.
         name: String,
+        /// The parent index given.
         parent: usize,
+        /// Number of bodies added so far (valid parent indices are 0..count).
         count: usize,
     },
     #[error("joint '{0}': axis must be a finite non-zero vector")]
+    /// The joint (named) has a non-finite axis or one of norm < 1e-12.
     BadAxis(String),
     #[error("'{name}': non-physical inertia: {reason}")]
-    BadInertia { name: String, reason: String },
+    /// A body's or welded part's inertia fails [`validate_inertia`], or a joint's armature is
+    /// non-finite or negative.
+    BadInertia {
+        /// Name of the body or frame (of the joint, for an armature).
+        name: String,
+        /// The failed check, with the offending values.
+        reason: String,
+    },
     #[error("'{name}': non-finite placement")]
-    BadPlacement { name: String },
+    /// The placement transform of a body or frame has a non-finite entry.
+    BadPlacement {
+        /// Name of the body or frame.
+        name: String,
+    },
 }
 
 /// One movable body with its joint to the parent.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
+    /// Body (link) name, unique among the model's bodies and frames.
     pub name: String,
+    /// Parent body (index smaller than this body's); `None` when the joint attaches it to the
+    /// world.
     pub parent: Option<BodyId>,
+    /// The joint that moves this body relative to its parent; its index is the body's.
     pub joint: Joint,
     /// X_tree: transform from the parent body frame to this joint's frame at q = 0.
     pub placement: Transform,
@@ -209,6 +249,7 @@ pub struct Model {
 }
 
 impl Model {
+    /// The name given to [`ModelBuilder::new`].
     pub fn name(&self) -> &str {
         &self.name
     }
@@ -243,18 +284,22 @@ impl Model {
         self.world_inertia.mass_kg + self.bodies.iter().map(|b| b.inertia.mass_kg).sum::<f64>()
     }
 
+    /// Index of the body named `name`, or `None`.
     pub fn body_index(&self, name: &str) -> Option<BodyId> {
         self.bodies.iter().position(|b| b.name == name)
     }
 
+    /// Index (= dof) of the joint named `name`, or `None`.
     pub fn joint_index(&self, name: &str) -> Option<BodyId> {
         self.bodies.iter().position(|b| b.joint.name == name)
     }
 
+    /// The frame named `name`, or `None`.
     pub fn frame(&self, name: &str) -> Option<&Frame> {
         self.frames.iter().find(|f| f.name == name)
     }
 
+    /// Joint names in dof order.
     pub fn joint_names(&self) -> impl Iterator<Item = &str> {
         self.bodies.iter().map(|b| b.joint.name.as_str())
     }
@@ -314,6 +359,8 @@ pub struct ModelBuilder {
 }
 
 impl ModelBuilder {
+    /// An empty model named `name` with gravitational acceleration `gravity_mps2` in the
+    /// world frame (m/s², e.g. (0, 0, −[`STANDARD_GRAVITY_MPS2`])); planar fast path enabled.
     pub fn new(name: impl Into<String>, gravity_mps2: Vec3) -> Self {
         Self {
             model: Model {
@@ -445,6 +492,8 @@ impl ModelBuilder {
         Ok(())
     }
 
+    /// The model as built so far (without the planar fast-path constants, which
+    /// [`Self::build`] derives).
     pub fn model(&self) -> &Model {
         &self.model
     }
@@ -456,6 +505,9 @@ impl ModelBuilder {
         self
     }
 
+    /// Finishes the model. With the planar fast path enabled, derives its constants when every
+    /// body's placement rotates about z only and every joint is revolute about ±z or prismatic
+    /// in the x–y plane (tolerance 1e-12); otherwise the 3D recursion is used.
     pub fn build(mut self) -> Model {
         if self.planar_fast_path {
             self.model.planar = self

@@ -16,23 +16,30 @@ pub type Mat3 = Matrix3<f64>;
 /// Spatial motion vector (angular ω in rad/s, linear v in m/s), RBDA §2.2.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Motion {
+    /// ω: angular velocity (rad/s; rad/s² in a spatial acceleration).
     pub angular: Vec3,
+    /// v: velocity of the body-fixed point at the frame origin (m/s; m/s² in a spatial
+    /// acceleration).
     pub linear: Vec3,
 }
 
 /// Spatial force vector (moment n in N·m about the frame origin, force f in N), RBDA §2.3.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Force {
+    /// n: moment about the frame origin (N·m; kg·m²/s in a spatial momentum I·v).
     pub angular: Vec3,
+    /// f: force (N; kg·m/s in a spatial momentum I·v).
     pub linear: Vec3,
 }
 
 macro_rules! spatial_vector_ops {
     ($t:ident) => {
         impl $t {
+            /// The spatial vector (angular, linear).
             pub const fn new(angular: Vec3, linear: Vec3) -> Self {
                 Self { angular, linear }
             }
+            /// The zero vector.
             pub fn zero() -> Self {
                 Self::default()
             }
@@ -116,7 +123,9 @@ impl Motion {
 /// columns of ᴬR_B are B's axes expressed in A); `trans` is r, the origin of B expressed in A.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
+    /// E: rotation from A coordinates to B coordinates (E = ᴬR_Bᵀ).
     pub rot: Mat3,
+    /// r: origin of B expressed in A (m).
     pub trans: Vec3,
 }
 
@@ -127,6 +136,7 @@ impl Default for Transform {
 }
 
 impl Transform {
+    /// The identity transform: E = 1, r = 0.
     pub fn identity() -> Self {
         Self {
             rot: Mat3::identity(),
@@ -248,8 +258,11 @@ pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Mat3 {
 /// frame origin (kg·m²), Ī = I_c + m(c·c 1 − c cᵀ).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialInertia {
+    /// m: mass (kg).
     pub mass_kg: f64,
+    /// h = m·c: first moment of mass about the frame origin (kg·m), c the CoM in this frame.
     pub first_moment_kgm: Vec3,
+    /// Ī: rotational inertia about the frame origin, in this frame's axes (kg·m²).
     pub inertia_origin_kgm2: Mat3,
 }
 
@@ -266,6 +279,7 @@ fn point_mass_inertia(mass: f64, p: &Vec3) -> Mat3 {
 }
 
 impl SpatialInertia {
+    /// The inertia of nothing (m = 0, h = 0, Ī = 0), the neutral element of `+`.
     pub fn zero() -> Self {
         Self {
             mass_kg: 0.0,

@@ -8,6 +8,10 @@ use crate::planar_model::PlanarBuffers;
 use crate::spatial::{Force, Motion, SpatialInertia, Transform};
 use nalgebra::DMatrix;
 
+/// The mutable buffers of the kinematics and dynamics algorithms for one [`Model`]: per-body
+/// transforms, spatial velocities, accelerations, forces and composite inertias, τ, q̈, H(q) and
+/// its LᵀL factor, and the planar fast path's buffers. Their sizes come from the model given to
+/// [`Workspace::new`], so a workspace serves that model only.
 #[derive(Clone, Debug)]
 pub struct Workspace {
     /// ⁱX_λ(q): transform from the parent body (or world) frame into body i.
@@ -34,6 +38,8 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// Allocates every buffer for `model` (n = dof entries, H and its factor n × n; the planar
+    /// buffers only when the model takes the planar fast path).
     pub fn new(model: &Model) -> Self {
         let n = model.dof();
         Self {

@@ -7,19 +7,30 @@ use crate::model::Model;
 use crate::workspace::Workspace;
 use thiserror::Error;
 
+/// Why [`forward_dynamics`] returned no q̈.
 #[derive(Debug, Error, PartialEq)]
 pub enum DynamicsError {
+    /// An input holds a NaN or infinite entry.
     #[error("forward dynamics: {what} has a non-finite entry ({value}) at index {index}")]
     NonFinite {
+        /// Which input: "q", "q̇" or "τ".
         what: &'static str,
+        /// Index (dof) of its first non-finite entry.
         index: usize,
+        /// That entry.
         value: f64,
     },
     #[error(
         "the mass matrix is singular at joint '{joint}' (pivot {pivot:e}): a massless body \
          moved by a joint without armature has no defined acceleration"
     )]
-    SingularMassMatrix { joint: String, pivot: f64 },
+    /// A pivot of the LᵀL factorisation of H(q) is not above 1e-14 · maxᵢ |Hᵢᵢ| (or is NaN).
+    SingularMassMatrix {
+        /// Name of the joint (dof) whose pivot failed.
+        joint: String,
+        /// The pivot Hₖₖ after the elimination of its descendants (kg·m² or kg).
+        pivot: f64,
+    },
 }
 
 /// Solves H(q) q̈ = τ − ID(q, q̇, 0, f_ext) and returns q̈.

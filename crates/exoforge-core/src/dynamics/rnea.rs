@@ -13,9 +13,13 @@ use crate::workspace::Workspace;
 /// reaction is `force_n` = GRF at `point_m` = centre of pressure, `moment_nm` = the free moment.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExternalForce {
+    /// The body the force acts on.
     pub body: BodyId,
+    /// Application point in world coordinates (m).
     pub point_m: Vec3,
+    /// Force F in world coordinates (N).
     pub force_n: Vec3,
+    /// Free moment M in world coordinates (N·m), added to p × F.
     pub moment_nm: Vec3,
 }
 
