@@ -142,4 +142,28 @@ fn every_ratio_inside_a_band_passes_and_just_outside_fails() {
         bands >= 10 && edges >= bands,
         "{bands} bands, {edges} edges"
     );
+    // No point of the study's grid outside a band passes (the band's edges are found by
+    // bisection from a passing ratio: a passing grid point it skipped would show here), and a
+    // motor without a band passes at none.
+    let points = o.points.max(2);
+    let grid =
+        |k: usize| o.min_ratio * (o.max_ratio / o.min_ratio).powf(k as f64 / (points - 1) as f64);
+    let mut outside = 0;
+    for (p, studies) in d.with_design.iter().zip(&d.ratio_studies) {
+        for st in studies {
+            for r in (0..points).map(grid) {
+                if !st.contains(r) {
+                    outside += 1;
+                    assert!(
+                        !motor_checks_pass(p, &st.motor, r),
+                        "{} {}: the grid point {r} passes outside the band {:?}",
+                        p.joint,
+                        st.motor,
+                        st.band
+                    );
+                }
+            }
+        }
+    }
+    assert!(outside > 1000, "{outside} grid points outside the bands");
 }

@@ -773,6 +773,18 @@ pub(crate) trait CheckSink {
     }
 }
 
+/// Two sinks fed the same checks (settled when both are).
+impl<A: CheckSink, B: CheckSink> CheckSink for (A, B) {
+    #[inline]
+    fn put(&mut self, c: Check) {
+        self.0.put(c);
+        self.1.put(c);
+    }
+    fn settled(&self) -> bool {
+        self.0.settled() && self.1.settled()
+    }
+}
+
 /// Whether any check put into it rejects — settled by the first that does.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Rejected(pub bool);

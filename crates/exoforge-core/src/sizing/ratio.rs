@@ -7,7 +7,8 @@
 //! inertia-matched ratio (with J = 0 the RMS falls with N and N* is the top of the range).
 
 use super::checks::{
-    motor_checks, Check, CheckId, CheckSink, MotorDemand, MotorSpec, Rejected, Settings,
+    motor_checks, Check, CheckId, CheckSink, CheckStatus, MotorDemand, MotorSpec, Rejected,
+    Settings,
 };
 use serde::Serialize;
 use std::cmp::Ordering;
@@ -90,6 +91,25 @@ fn motor_pass(
     (failing.is_none(), failing, side.rms_torque_nm)
 }
 
+/// The checks at the ratio minimising the RMS motor torque: whether one of them rejects every
+/// ratio — a required figure missing (independent of N), or the RMS torque or the winding
+/// temperature (increasing in the RMS current) failing there, where they are smallest. A margin
+/// within 10⁻⁹ of the limit does not count (rounding could let a neighbour pass).
+#[derive(Default)]
+struct RejectsEveryRatio(bool);
+
+impl CheckSink for RejectsEveryRatio {
+    fn put(&mut self, c: Check) {
+        use CheckId::*;
+        let smallest_here = matches!(c.id, MotorRmsTorque | WindingTemperature);
+        self.0 |= match c.status {
+            CheckStatus::MissingData => true,
+            CheckStatus::Fail => smallest_here && c.margin.is_none_or(|m| m < -1e-9),
+            _ => false,
+        };
+    }
+}
+
 /// Every motor check at ratio `n` passes (stopped at the first rejection).
 fn motor_passes(p: &MotorDemand, m: &MotorSpec, n: f64, s: &Settings) -> bool {
     let mut rejected = Rejected::default();
@@ -109,17 +129,55 @@ pub fn ratio_study(
         o.max_ratio.max(o.min_ratio.max(1e-3)),
     );
     let points = o.points.max(2);
-    let grid: Vec<f64> = (0..points)
-        .map(|k| lo * (hi / lo).powf(k as f64 / (points - 1) as f64))
-        .collect();
+    // The log-spaced grid, each point computed when visited (the searches visit few).
+    let grid = |k: usize| lo * (hi / lo).powf(k as f64 / (points - 1) as f64);
+    // Closed-form optimum of the RMS motor torque.
+    let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
+    let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
+    let optimum = if j > 0.0 && a2 > 0.0 {
+        ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()
+    } else {
+        hi
+    }
+    .clamp(lo, hi);
+    let mut at_optimum = (WorstRejection::default(), RejectsEveryRatio::default());
+    let (side, _) = motor_checks(
+        p,
+        motor,
+        optimum,
+        s.default_gear_efficiency,
+        0.0,
+        s,
+        &mut at_optimum,
+    );
+    let (optimum_passes, optimum_rms) = (at_optimum.0 .0.is_none(), side.rms_torque_nm);
     // The band is one interval: each motor check passes on an interval of N — its value is
     // quasiconvex in N (the mean square α/N² + βN² + γ, the peak and the envelope maxima of
     // |α/N + βN|, the speeds N·max|q̇| and the hold torque τ_h/(Nη) monotone, the winding
-    // temperatures increasing in the RMS and hold currents) — and so is their intersection. So
-    // the grid is scanned from each end to the first passing point; the points between pass.
-    let passes_at = |k: usize| motor_passes(p, motor, grid[k], s);
-    let failing_at = |k: usize| motor_pass(p, motor, grid[k], s).1;
-    let first = (0..points).find(|&k| passes_at(k));
+    // temperatures increasing in the RMS and hold currents) — and so is their intersection.
+    // So the passing grid points are consecutive, from the first to the last.
+    let passes_at = |k: usize| motor_passes(p, motor, grid(k), s);
+    let failing_at = |k: usize| motor_pass(p, motor, grid(k), s).1;
+    let (first, last) = if at_optimum.1 .0 {
+        (None, 0)
+    } else if optimum_passes {
+        // A passing ratio splits the grid: below it the points fail then pass, above it they
+        // pass then fail, so each side's edge is found by bisection over the indices.
+        let split = partition_point(0..points, |k| grid(k) <= optimum);
+        let first_below = partition_point(0..split, |k| !passes_at(k));
+        let end_above = partition_point(split..points, passes_at);
+        let first = if first_below < split {
+            Some(first_below)
+        } else {
+            (end_above > split).then_some(split)
+        };
+        (first, end_above.saturating_sub(1))
+    } else {
+        // Scanned from each end to the first passing point; the points between pass.
+        let first = (0..points).find(|&k| passes_at(k));
+        let last = first.and_then(|i| (i..points).rev().find(|&k| passes_at(k)));
+        (first, last.unwrap_or(0))
+    };
     // Bisection in log N between neighbouring grid points: 26 halvings leave
     // ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
     let refine = |mut good: f64, mut bad: f64| {
@@ -135,39 +193,45 @@ pub fn ratio_study(
     };
     let (band, below, above) = match first {
         Some(i) => {
-            let j = (i..points).rev().find(|&k| passes_at(k)).unwrap_or(i);
+            let j = last.max(i);
             let (a, below) = if i > 0 {
-                (refine(grid[i], grid[i - 1]), failing_at(i - 1))
+                (refine(grid(i), grid(i - 1)), failing_at(i - 1))
             } else {
-                (grid[i], None)
+                (grid(i), None)
             };
             let (b, above) = if j + 1 < points {
-                (refine(grid[j], grid[j + 1]), failing_at(j + 1))
+                (refine(grid(j), grid(j + 1)), failing_at(j + 1))
             } else {
-                (grid[j], None)
+                (grid(j), None)
             };
             (Some((a, b)), below, above)
         }
         // No band: the check failing at the top of the range.
         None => (None, failing_at(points - 1), None),
     };
-    // Closed-form optimum of the RMS motor torque.
-    let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
-    let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
-    let optimum = if j > 0.0 && a2 > 0.0 {
-        ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()
-    } else {
-        hi
-    }
-    .clamp(lo, hi);
-    let (ok, _, rms) = motor_pass(p, motor, optimum, s);
     RatioStudy {
         motor: motor.key.clone(),
         band,
         optimum_ratio: optimum,
-        optimum_rms_torque_nm: rms,
-        optimum_passes: ok,
+        optimum_rms_torque_nm: optimum_rms,
+        optimum_passes,
         limiting_below: below,
         limiting_above: above,
     }
+}
+
+/// The first index of `range` at which `pred` is false, for a `pred` true on a prefix of it and
+/// false after (the slice method `partition_point` over indices; `pred` called ⌈log₂ len⌉ + 1
+/// times at most).
+fn partition_point(range: std::ops::Range<usize>, mut pred: impl FnMut(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (range.start, range.end.max(range.start));
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if pred(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
