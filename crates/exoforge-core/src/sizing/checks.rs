@@ -623,6 +623,11 @@ pub struct MotorDemand {
     /// The samples where the maxima can occur for nonnegative weights ([`undominated`]).
     extreme: Vec<SampleLanes>,
     extreme_count: usize,
+    /// The samples of largest |τᵈ|, |τᵇ|, |q̈| and |q̇|: the maxima over them bound the
+    /// maxima from below ([`MotorDemand::maxima_bounds`]).
+    witnesses: SampleLanes,
+    /// Per set (driving, back-driven): max |τ| (N·m), max |q̈| (rad/s²), max |q̇| (rad/s).
+    set_maxima: [[f64; 3]; 2],
     /// Σw, Σwτᵈ², Σwτᵇ², Σwq̈², Σwτᵈq̈, Σwτᵇq̈.
     sums: [f64; 6],
     max_speed_radps: f64,
@@ -669,7 +674,27 @@ impl MotorDemand {
             keep.extend(undominated(&points).into_iter().map(|k| members[k]));
         }
         keep.sort_unstable();
+        let mut set_maxima = [[0.0f64; 3]; 2];
+        for &[td, tb, a, v] in &samples {
+            let (set, t) = if tb == 0.0 { (0, td) } else { (1, tb) };
+            let m = &mut set_maxima[set];
+            (m[0], m[1], m[2]) = (m[0].max(t.abs()), m[1].max(a.abs()), m[2].max(v.abs()));
+        }
+        // One sample of largest |τᵈ|, |τᵇ|, |q̈|, |q̇| each, one to a lane (zeros without samples).
+        let mut witnesses = SampleLanes::default();
+        for k in 0..LANES {
+            let abs = |i: usize| samples[i][k].abs();
+            if let Some(i) = (0..n).max_by(|&i, &j| abs(i).total_cmp(&abs(j))) {
+                let [td, tb, a, v] = samples[i];
+                witnesses.driving_nm[k] = td;
+                witnesses.driven_nm[k] = tb;
+                witnesses.acceleration_radps2[k] = a;
+                witnesses.velocity_radps[k] = v;
+            }
+        }
         MotorDemand {
+            witnesses,
+            set_maxima,
             all: SampleLanes::pack(samples.iter().copied()),
             extreme: SampleLanes::pack(keep.iter().map(|&i| samples[i])),
             extreme_count: keep.len(),
@@ -728,19 +753,94 @@ impl MotorDemand {
     /// (max |τ_m|, max |τ_m/T_s + ω_m/ω₀|) over the samples — the one pass over them; the
     /// second NaN without an envelope.
     fn maxima(&self, n: f64, eta: f64, j_total: f64, env: Option<(f64, f64)>) -> (f64, f64) {
-        let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
-        // |τ_m/T_s + ω_m/ω₀| with ω_m = N q̇: b = N/ω₀.
-        let (a, b) = env.map_or((0.0, 0.0), |(ts, w0)| (1.0 / ts, n / w0));
-        // Independent maxima per lane (no loop-carried chain through one accumulator);
-        // `bigger` is one maxpd (the inputs are finite: JointProfile::new checks them).
-        let bigger = |m: f64, x: f64| if x > m { x } else { m };
-        let (mut peak, mut envelope) = ([0.0f64; LANES], [0.0f64; LANES]);
+        let w = MaximaWeights::new(n, eta, j_total, env);
         // Every weight ≥ 0 (as it is for any physical drive): the undominated samples suffice.
-        let lanes = if d >= 0.0 && e >= 0.0 && inertial >= 0.0 && a >= 0.0 && b >= 0.0 {
+        let lanes = if w.nonnegative() {
             &self.extreme
         } else {
             &self.all
         };
+        w.maxima_over(lanes, env.is_some())
+    }
+
+    /// Bounds of [`MotorDemand::maxima`] without the pass over the samples, for nonnegative
+    /// weights (else `None`): ((peak low, peak high), (envelope low, envelope high)). Low: the
+    /// maxima over the witness samples (a subset). High, per set: |d·τ + I·q̈| ≤ d·max|τ| +
+    /// I·max|q̈| (τᵇ = 0 on the driving samples, τᵈ = 0 on the others; e in place of d) and
+    /// |a·τ_m + b·q̇| ≤ a·that + b·max|q̇|. Each rounded operation is monotone, so the
+    /// computed bounds hold for the computed maxima, not only for the exact ones.
+    fn maxima_bounds(
+        &self,
+        n: f64,
+        eta: f64,
+        j_total: f64,
+        env: Option<(f64, f64)>,
+    ) -> Option<((f64, f64), (f64, f64))> {
+        let w = MaximaWeights::new(n, eta, j_total, env);
+        if !w.nonnegative() {
+            return None;
+        }
+        let (peak_low, envelope_low) = w.maxima_over(std::slice::from_ref(&self.witnesses), true);
+        let (mut peak_high, mut envelope_high) = (0.0f64, 0.0f64);
+        for (weight, [tau, acc, vel]) in [w.driving, w.driven].into_iter().zip(self.set_maxima) {
+            let peak = weight * tau + w.inertial * acc;
+            peak_high = peak_high.max(peak);
+            envelope_high = envelope_high.max(w.torque * peak + w.speed * vel);
+        }
+        Some(((peak_low, peak_high), (envelope_low, envelope_high)))
+    }
+}
+
+/// The weights of the motor torque τ_m = d·τᵈ + e·τᵇ + I·q̈ and of the envelope's
+/// |a·τ_m + b·q̇| (a = 1/T_s, b = N/ω₀; both 0 without an envelope) at one drivetrain.
+#[derive(Clone, Copy)]
+struct MaximaWeights {
+    /// d = 1/(Nη) (1/1).
+    driving: f64,
+    /// e = η/N.
+    driven: f64,
+    /// I = J·N (kg·m²).
+    inertial: f64,
+    /// a = 1/T_s (1/(N·m)).
+    torque: f64,
+    /// b = N/ω₀ (s/rad).
+    speed: f64,
+}
+
+impl MaximaWeights {
+    fn new(n: f64, eta: f64, j_total: f64, env: Option<(f64, f64)>) -> Self {
+        // |τ_m/T_s + ω_m/ω₀| with ω_m = N q̇: b = N/ω₀.
+        let (torque, speed) = env.map_or((0.0, 0.0), |(ts, w0)| (1.0 / ts, n / w0));
+        MaximaWeights {
+            driving: 1.0 / (n * eta),
+            driven: eta / n,
+            inertial: j_total * n,
+            torque,
+            speed,
+        }
+    }
+
+    fn nonnegative(&self) -> bool {
+        self.driving >= 0.0
+            && self.driven >= 0.0
+            && self.inertial >= 0.0
+            && self.torque >= 0.0
+            && self.speed >= 0.0
+    }
+
+    /// (max |τ_m|, max |a·τ_m + b·q̇|) over `lanes`; the second NaN unless `with_envelope`.
+    fn maxima_over(&self, lanes: &[SampleLanes], with_envelope: bool) -> (f64, f64) {
+        let (d, e, inertial, a, b) = (
+            self.driving,
+            self.driven,
+            self.inertial,
+            self.torque,
+            self.speed,
+        );
+        // Independent maxima per lane (no loop-carried chain through one accumulator);
+        // `bigger` is one maxpd (the inputs are finite: JointProfile::new checks them).
+        let bigger = |m: f64, x: f64| if x > m { x } else { m };
+        let (mut peak, mut envelope) = ([0.0f64; LANES], [0.0f64; LANES]);
         for s in lanes {
             for k in 0..LANES {
                 let tm =
@@ -752,12 +852,47 @@ impl MotorDemand {
         let max4 = |v: [f64; LANES]| bigger(bigger(v[0], v[1]), bigger(v[2], v[3]));
         (
             max4(peak),
-            if env.is_some() {
+            if with_envelope {
                 max4(envelope)
             } else {
                 f64::NAN
             },
         )
+    }
+}
+
+/// The catalog fields the torque–speed envelope needs.
+const ENVELOPE_FIELDS: &str = "nominal_voltage_V with stall_torque_Nm (or peak_torque_Nm) and no_load_speed_radps, or torque_constant_Nm_per_A and terminal_resistance_ohm";
+
+/// A check of value ≤ limit whose value is known only within bounds that settle it: whether it
+/// rejects (certain), and a lower bound of its margin.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BoundedCheck {
+    id: CheckId,
+    rejects: bool,
+    margin_at_least: f64,
+}
+
+impl BoundedCheck {
+    /// The check `id` of a value within `(low, high)` against `limit` (> 0): settled when the
+    /// whole range passes (high ≤ limit) or fails (low > limit), else `None`. The margin
+    /// (limit − value)/limit is then ≥ (limit − high)/limit (rounding is monotone).
+    fn upper(id: CheckId, (low, high): (f64, f64), limit: f64) -> Option<Self> {
+        if !(limit > 0.0 && limit.is_finite()) {
+            return None;
+        }
+        let rejects = if high <= limit {
+            false
+        } else if low > limit {
+            true
+        } else {
+            return None;
+        };
+        Some(BoundedCheck {
+            id,
+            rejects,
+            margin_at_least: (limit - high) / limit,
+        })
     }
 }
 
@@ -769,6 +904,12 @@ pub(crate) trait CheckSink {
     /// Nothing still to come can change what this sink holds: the checks that need the pass
     /// over the samples are then skipped.
     fn settled(&self) -> bool {
+        false
+    }
+    /// Takes checks known only within bounds (`None`: a check without a limit, put
+    /// separately) if what this sink holds does not depend on their exact values, and returns
+    /// true; else changes nothing and returns false (the caller then puts the exact checks).
+    fn put_bounded(&mut self, _checks: &[Option<BoundedCheck>; 3]) -> bool {
         false
     }
 }
@@ -797,6 +938,10 @@ impl CheckSink for Rejected {
     fn settled(&self) -> bool {
         self.0
     }
+    fn put_bounded(&mut self, checks: &[Option<BoundedCheck>; 3]) -> bool {
+        self.0 |= checks.iter().flatten().any(|c| c.rejects);
+        true
+    }
 }
 
 impl CheckSink for [Check; CHECK_COUNT] {
@@ -810,6 +955,20 @@ impl CheckSink for Verdict {
     #[inline]
     fn put(&mut self, c: Check) {
         *self = self.and(Verdict::single(c.id as usize, &c));
+    }
+    /// Taken when no bounded margin can be below the smallest so far: the smallest margin only
+    /// falls as checks come, so a margin at or above it now never is the smallest.
+    fn put_bounded(&mut self, checks: &[Option<BoundedCheck>; 3]) -> bool {
+        let checks = checks.iter().flatten();
+        if checks.clone().any(|c| c.margin_at_least < self.min_margin) {
+            return false;
+        }
+        for c in checks {
+            if c.rejects {
+                self.rejected_by |= 1 << c.id as usize;
+            }
+        }
+        true
     }
 }
 
@@ -905,39 +1064,77 @@ pub(crate) fn motor_checks(
         }
     }
     // The peak and the envelope need the pass over the samples: skipped when the sink is
-    // already settled (their figures are then NaN in the returned side).
+    // already settled (their figures are then NaN in the returned side), or when their bounds
+    // settle every check that needs them for this sink.
     if !sink.settled() {
-        (side.peak_torque_nm, side.envelope) =
-            p.maxima(n, eta, j_total, env.map(|(t, w, _)| (t, w)));
+        let env_w = env.map(|(t, w, _)| (t, w));
         let stall_limit = m.stall_torque_nm.map(|t| s.stall_torque_fraction * t);
-        sink.put(match (stall_limit, m.peak_torque_nm) {
-            (Some(a), Some(b)) => upper(MotorPeakTorque, side.peak_torque_nm, a.min(b)),
-            (Some(a), None) => upper(MotorPeakTorque, side.peak_torque_nm, a),
-            (None, Some(b)) => Check {
-                note: "no stall torque: against the rated peak torque",
-                ..upper(MotorPeakTorque, side.peak_torque_nm, b)
-            },
-            (None, None) => missing(MotorPeakTorque, "stall_torque_Nm or peak_torque_Nm", true),
-        });
-        sink.put(match m.torque_constant_nm_per_a {
-            Some(kt) => upper(
-                DriverCurrentLimit,
-                side.peak_torque_nm,
-                s.driver_current_limit_a * kt,
-            ),
-            None => missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false),
-        });
-        sink.put(match env {
-            Some((_, _, note)) => Check {
-                note,
-                ..upper(TorqueSpeedEnvelope, side.envelope, 1.0)
-            },
-            None => missing(
-                TorqueSpeedEnvelope,
-                "nominal_voltage_V with stall_torque_Nm (or peak_torque_Nm) and no_load_speed_radps, or torque_constant_Nm_per_A and terminal_resistance_ohm",
-                true,
-            ),
-        });
+        let peak_limit = match (stall_limit, m.peak_torque_nm) {
+            (Some(a), Some(b)) => Some((a.min(b), "")),
+            (Some(a), None) => Some((a, "")),
+            (None, Some(b)) => Some((b, "no stall torque: against the rated peak torque")),
+            (None, None) => None,
+        };
+        let current_limit = m
+            .torque_constant_nm_per_a
+            .map(|kt| s.driver_current_limit_a * kt);
+        let envelope_limit = env.map(|(_, _, note)| (1.0, note));
+        let bounded = p
+            .maxima_bounds(n, eta, j_total, env_w)
+            .and_then(|(peak, envelope)| {
+                Some([
+                    peak_limit.map_or(Some(None), |(l, _)| {
+                        BoundedCheck::upper(MotorPeakTorque, peak, l).map(Some)
+                    })?,
+                    current_limit.map_or(Some(None), |l| {
+                        BoundedCheck::upper(DriverCurrentLimit, peak, l).map(Some)
+                    })?,
+                    envelope_limit.map_or(Some(None), |(l, _)| {
+                        BoundedCheck::upper(TorqueSpeedEnvelope, envelope, l).map(Some)
+                    })?,
+                ])
+            });
+        let settled_by_bounds = bounded.is_some_and(|b| sink.put_bounded(&b));
+        if settled_by_bounds {
+            // The checks without a limit need no value: put as the pass would.
+            if peak_limit.is_none() {
+                sink.put(missing(
+                    MotorPeakTorque,
+                    "stall_torque_Nm or peak_torque_Nm",
+                    true,
+                ));
+            }
+            if current_limit.is_none() {
+                sink.put(missing(
+                    DriverCurrentLimit,
+                    "torque_constant_Nm_per_A",
+                    false,
+                ));
+            }
+            if envelope_limit.is_none() {
+                sink.put(missing(TorqueSpeedEnvelope, ENVELOPE_FIELDS, true));
+            }
+        } else {
+            (side.peak_torque_nm, side.envelope) = p.maxima(n, eta, j_total, env_w);
+            sink.put(match peak_limit {
+                Some((limit, note)) => Check {
+                    note,
+                    ..upper(MotorPeakTorque, side.peak_torque_nm, limit)
+                },
+                None => missing(MotorPeakTorque, "stall_torque_Nm or peak_torque_Nm", true),
+            });
+            sink.put(match current_limit {
+                Some(limit) => upper(DriverCurrentLimit, side.peak_torque_nm, limit),
+                None => missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false),
+            });
+            sink.put(match envelope_limit {
+                Some((limit, note)) => Check {
+                    note,
+                    ..upper(TorqueSpeedEnvelope, side.envelope, limit)
+                },
+                None => missing(TorqueSpeedEnvelope, ENVELOPE_FIELDS, true),
+            });
+        }
     }
     (side, reflected)
 }
@@ -1343,6 +1540,24 @@ mod tests {
                 None => assert!(side.envelope.is_nan()),
             }
             assert!(close(side.hold_torque_nm, 7.0 / (ratio * eta)));
+            // The bounds that let a lean sink skip the pass hold for the computed maxima (the
+            // same floating-point values, not within a tolerance), and are not vacuous.
+            let ((peak_low, peak_high), (env_low, env_high)) =
+                d.maxima_bounds(ratio, eta, j, env).unwrap();
+            // Not vacuous on this demand: low ≥ 0.44·peak, high ≤ 1.04·peak (envelope: 0.51, 1.25).
+            let within = |low: f64, x: f64, high: f64, below: f64, above: f64| {
+                low <= x && x <= high && low >= below * x && high <= above * x
+            };
+            assert!(
+                within(peak_low, side.peak_torque_nm, peak_high, 0.4, 1.1),
+                "{ratio} {eta} {j}"
+            );
+            if env.is_some() {
+                assert!(
+                    within(env_low, side.envelope, env_high, 0.45, 1.3),
+                    "{ratio} {eta} {j} {env:?}"
+                );
+            }
         }
     }
 }

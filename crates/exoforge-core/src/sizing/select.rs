@@ -184,13 +184,31 @@ pub fn select_joint(
     let total = motors
         .last()
         .map_or(0, |m| offsets[motors.len() - 1] + count(m));
+    // Each of rayon's jobs takes a run of consecutive combinations in ascending order: its
+    // motor index is found by bisection at the run's start, then follows the run.
+    let motor_of = |last: &mut Option<usize>, c: usize| {
+        let i = match *last {
+            Some(mut i) if offsets[i] <= c => {
+                while offsets.get(i + 1).is_some_and(|&o| o <= c) {
+                    i += 1;
+                }
+                i
+            }
+            _ => offsets.partition_point(|&o| o <= c) - 1,
+        };
+        *last = Some(i);
+        i
+    };
     let candidates: Vec<Candidate> = (0..total)
         .into_par_iter()
-        .map(|c| {
-            let i = offsets.partition_point(|&o| o <= c) - 1;
-            let m = &motors[i];
-            prepared.candidate(i, m, m.needs_gearbox.then_some(c - offsets[i]))
-        })
+        .map_init(
+            || None,
+            |last, c| {
+                let i = motor_of(last, c);
+                let m = &motors[i];
+                prepared.candidate(i, m, m.needs_gearbox.then_some(c - offsets[i]))
+            },
+        )
         .collect();
     let mut rejected_counts = [0usize; CHECK_COUNT];
     for c in &candidates {
