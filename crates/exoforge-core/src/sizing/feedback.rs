@@ -9,6 +9,7 @@
 use super::checks::{GearboxSpec, MotorSpec, Settings};
 use super::profile::JointProfile;
 use super::select::{select_joint, Candidate, JointSelection, RankBy, SearchOrder};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The choice at one joint: motor and gearbox indices (`None` where nothing passes).
@@ -85,8 +86,9 @@ pub fn mass_feedback<E>(
         if carried.is_empty() {
             carried = vec![None; profiles.len()];
         }
+        // The joints are independent: searched in parallel (each search is serial).
         let chosen: Vec<Choice> = profiles
-            .iter()
+            .par_iter()
             .map(|p| order.best(p, motors, gearboxes, settings))
             .collect();
         iterations.push(Iteration {
@@ -129,7 +131,7 @@ pub fn mass_feedback<E>(
     // Every combination evaluated against the demand that carries the design.
     iterations[verified_in].selections = iterations[verified_in]
         .profiles
-        .iter()
+        .par_iter()
         .map(|p| select_joint(p, motors, gearboxes, settings, rank_by))
         .collect();
     let it = &iterations[verified_in];
