@@ -318,7 +318,7 @@ pub fn run_design(
     let with_design = outcome.iterations[outcome.verified_in].profiles.clone();
     progress(9, 10, "gear-ratio study");
     let ratio_studies = with_design
-        .iter()
+        .par_iter()
         .map(|p| {
             let demand = MotorDemand::of(p);
             parts
