@@ -296,6 +296,9 @@ pub fn run_design(
     progress: &dyn Fn(usize, usize, &str),
 ) -> Result<DesignRun, StudyError> {
     let start = Instant::now();
+    // Progress in one scale: a step per possible mass-loop iteration, then the ratio study (a
+    // loop that converges early jumps ahead).
+    let steps = options.max_iterations.max(1) + 1;
     let bare = model.profiles(&model.torques(None)?)?;
     let outcome = mass_feedback(
         |carried: &[Option<Candidate>]| {
@@ -312,11 +315,11 @@ pub fn run_design(
         &settings,
         options.rank_by,
         options.max_iterations,
-        |k, n| progress(k, n, &format!("mass-feedback iteration {}", k + 1)),
+        |k, _| progress(k, steps, &format!("mass-feedback iteration {}", k + 1)),
     )?;
     let without_actuators = outcome.iterations[0].profiles.clone();
     let with_design = outcome.iterations[outcome.verified_in].profiles.clone();
-    progress(9, 10, "gear-ratio study");
+    progress(options.max_iterations, steps, "gear-ratio study");
     let ratio_studies = with_design
         .par_iter()
         .map(|p| {
@@ -336,7 +339,7 @@ pub fn run_design(
             with_design: with_design[k].requirements(),
         })
         .collect();
-    progress(10, 10, "done");
+    progress(steps, steps, "done");
     Ok(DesignRun {
         model,
         parts,
