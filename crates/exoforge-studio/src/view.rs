@@ -344,7 +344,7 @@ pub fn torques_panel(t: &TorqueResult, bare: &TorqueResult) -> String {
         let b = &bare.joints[k];
         let _ = write!(
             s,
-            "<tr data-joint=\"{0}\"><td>{0}</td><td class=\"peak-bare\">{1:.2}</td><td class=\"peak\">{2:.2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6:.2}</td><td>{7:.1}</td></tr>",
+            "<tr data-joint=\"{0}\"><td>{0}</td><td class=\"peak-bare\">{1:.2}</td><td class=\"peak\">{2:.2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6:.2}</td><td>{7}</td></tr>",
             j.joint,
             b.peak_abs_torque_nm,
             j.peak_abs_torque_nm,
@@ -352,7 +352,7 @@ pub fn torques_panel(t: &TorqueResult, bare: &TorqueResult) -> String {
             num(j.structure_peak_abs_torque_nm, 2),
             num(j.drive_peak_abs_torque_nm, 2),
             j.rms_torque_nm,
-            j.peak_abs_power_w,
+            num(j.peak_abs_power_w, 1),
         );
     }
     s += "</tbody></table><div class=\"charts\">";

@@ -102,6 +102,9 @@ pub struct Person {
     pub parameters: Option<SubjectParameters>,
     /// The table's name ("de Leva 1996 …") or the trial's.
     pub model: String,
+    /// The bundled table the segment parameters come from (`None`: a user table or the
+    /// trial's own segments).
+    pub bundled_table: Option<BspModel>,
     /// How the person was resolved (defaults, table renormalisation), in words.
     pub notes: Vec<String>,
 }
@@ -174,6 +177,7 @@ pub fn resolve(
                 leg: leg.clone(),
                 parameters: None,
                 model: "the trial's marker-based segments".into(),
+                bundled_table: None,
                 notes: vec![format!(
                     "person: the trial's own subject ({mass} kg, segment lengths from the trial); give {} for another",
                     flags.all()
@@ -233,6 +237,10 @@ pub fn resolve(
         leg,
         parameters: Some(parameters),
         model,
+        bundled_table: match spec.bsp {
+            BspChoice::Bundled(table) => Some(table),
+            BspChoice::File(_) => None,
+        },
         notes,
     })
 }

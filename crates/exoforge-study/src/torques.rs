@@ -12,6 +12,7 @@
 use crate::error::StudyError;
 use crate::motion::Stride;
 use crate::study::{GroundSource, Prepared, TorqueMethod};
+use exoforge_core::anthropometry::BspModel;
 use exoforge_core::exoskeleton::Exoskeleton;
 use exoforge_core::gait::cycle::GroundScaling;
 use exoforge_core::gait::phases::DynamicsMode;
@@ -43,8 +44,8 @@ pub struct JointTorqueSummary {
     pub peak_abs_torque_nm: f64,
     /// Time-weighted RMS over the stride.
     pub rms_torque_nm: f64,
-    /// max |τ·q̇| over the stride (W); 0 for the paper's static equations.
-    pub peak_abs_power_w: f64,
+    /// max |τ·q̇| over the stride (W); `None` for the paper's static equations (no power).
+    pub peak_abs_power_w: Option<f64>,
     /// Peak |τ_limb| (N·m), when the exoskeleton is worn; each part's own peak.
     pub limb_peak_abs_torque_nm: Option<f64>,
     /// Peak |τ_structure| (N·m), when the exoskeleton is worn.
@@ -208,7 +209,7 @@ impl Prepared {
                     joint: JOINTS[k],
                     peak_abs_torque_nm: peak_abs(&torque_nm, k),
                     rms_torque_nm: rms(&torque_nm, k, &self.cycle.weight_s),
-                    peak_abs_power_w: power_w.as_ref().map_or(0.0, |p| peak_abs(p, k)),
+                    peak_abs_power_w: power_w.as_ref().map(|p| peak_abs(p, k)),
                     limb_peak_abs_torque_nm: split.as_ref().map(|s| peak_abs(&s.limb_nm, k)),
                     structure_peak_abs_torque_nm: split
                         .as_ref()
@@ -316,10 +317,11 @@ impl Prepared {
                 "the kavalieros2022 equations scale their tables from sex, stature and mass: give --sex, --stature-m and --mass-kg",
             ));
         };
-        let table = if self.person.model.contains("empster") {
-            PaperBspTable::Table4Dempster
-        } else {
-            PaperBspTable::Table5ZatsiorskyDeLeva
+        // The paper's own table of the person's: Dempster's (Table 4) for the Dempster person,
+        // else Zatsiorsky–de Leva (Table 5).
+        let table = match self.person.bundled_table {
+            Some(BspModel::DempsterWinter2009) => PaperBspTable::Table4Dempster,
+            _ => PaperBspTable::Table5ZatsiorskyDeLeva,
         };
         let actuator = |joint: &str| {
             exo.map_or(0.0, |e| {
