@@ -6,6 +6,10 @@ use crate::spatial::{Transform, Vec3};
 use crate::workspace::Workspace;
 
 /// Computes ⁱX_λ(q) and ⁱX_0(q) = ⁱX_λ · ᵏX_0 for every body (RBDA eq. 4.6).
+///
+/// # Panics
+/// If q does not have [`Model::dof`] entries or `ws` was not built for the model
+/// ([`Workspace::fits`]).
 pub fn forward_kinematics(model: &Model, ws: &mut Workspace, q: &[f64]) {
     assert_eq!(
         q.len(),
@@ -14,6 +18,7 @@ pub fn forward_kinematics(model: &Model, ws: &mut Workspace, q: &[f64]) {
         q.len(),
         model.dof()
     );
+    ws.assert_fits(model);
     for (i, body) in model.bodies.iter().enumerate() {
         let x = body.joint.transform(&body.placement, q[i]);
         ws.x_parent[i] = x;
@@ -25,7 +30,11 @@ pub fn forward_kinematics(model: &Model, ws: &mut Workspace, q: &[f64]) {
 }
 
 /// World pose of a named body or frame: ᶠX_0. `None` if the name is unknown.
+///
+/// # Panics
+/// If `ws` was not built for the model ([`Workspace::fits`]).
 pub fn frame_transform(model: &Model, ws: &Workspace, name: &str) -> Option<Transform> {
+    ws.assert_fits(model);
     if let Some(i) = model.body_index(name) {
         return Some(ws.x_world[i]);
     }
@@ -37,13 +46,21 @@ pub fn frame_transform(model: &Model, ws: &Workspace, name: &str) -> Option<Tran
 }
 
 /// World position of body i's centre of mass (m).
+///
+/// # Panics
+/// If `i` ≥ [`Model::dof`] or `ws` was not built for the model ([`Workspace::fits`]).
 pub fn body_com_world(model: &Model, ws: &Workspace, i: BodyId) -> Vec3 {
+    ws.assert_fits(model);
     ws.x_world[i].point_to_parent(&model.bodies[i].inertia.com())
 }
 
 /// Whole-body centre of mass Σ mᵢ cᵢ / Σ mᵢ (m) and total mass (kg), including inertia welded
 /// to the world.
+///
+/// # Panics
+/// If `ws` was not built for the model ([`Workspace::fits`]).
 pub fn center_of_mass(model: &Model, ws: &Workspace) -> (Vec3, f64) {
+    ws.assert_fits(model);
     let mut moment = model.world_inertia.first_moment_kgm;
     let mut mass = model.world_inertia.mass_kg;
     for (i, body) in model.bodies.iter().enumerate() {

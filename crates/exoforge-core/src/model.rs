@@ -179,8 +179,12 @@ pub struct Frame {
 #[derive(Debug, Error, PartialEq)]
 pub enum ModelError {
     /// The name (given) is already taken: a body or frame name by a body or frame, or a joint
-    /// name by a joint (bodies and frames share one namespace, joints have their own).
-    #[error("duplicate name '{0}': body, joint and frame names must be unique")]
+    /// name by a joint (bodies and frames share one namespace, joints have their own, as links
+    /// and joints do in URDF).
+    #[error(
+        "duplicate name '{0}': body and frame names must be unique among bodies and frames, \
+         joint names among joints"
+    )]
     DuplicateName(String),
     #[error("'{name}': parent index {parent} does not exist (only {count} bodies so far)")]
     /// The parent index of a body or frame does not name a body added before it.
@@ -197,18 +201,39 @@ pub enum ModelError {
     BadAxis(String),
     #[error("'{name}': non-physical inertia: {reason}")]
     /// A body's or welded part's inertia fails [`validate_inertia`], or a joint's armature is
-    /// non-finite or negative.
+    /// non-finite or negative (the reason then starts with "joint armature").
     BadInertia {
         /// Name of the body or frame (of the joint, for an armature).
         name: String,
         /// The failed check, with the offending values.
         reason: String,
     },
-    #[error("'{name}': non-finite placement")]
-    /// The placement transform of a body or frame has a non-finite entry.
+    #[error("'{name}': bad placement: {reason}")]
+    /// The placement transform of a body or frame has a non-finite entry, or its rotation E is
+    /// not a proper rotation (|EᵀE − 1| ≤ 1e-9 entrywise and det E > 0 required).
     BadPlacement {
         /// Name of the body or frame.
         name: String,
+        /// The failed check, with the offending values.
+        reason: String,
+    },
+    #[error("joint '{joint}': bad limits: {reason}")]
+    /// A joint's limits are NaN, lower > upper, or a negative effort or velocity limit.
+    BadLimits {
+        /// Name of the joint.
+        joint: String,
+        /// The failed check, with the offending values.
+        reason: String,
+    },
+    #[error(
+        "gravity ({}, {}, {}) m/s² has a non-finite component; allowed: finite",
+        .gravity_mps2[0], .gravity_mps2[1], .gravity_mps2[2]
+    )]
+    /// The gravity vector given to [`ModelBuilder::new`] is not finite (reported by the first
+    /// [`ModelBuilder::add_body`], as `new` cannot fail).
+    BadGravity {
+        /// The gravity vector given (m/s², world frame).
+        gravity_mps2: [f64; 3],
     },
 }
 
@@ -305,6 +330,9 @@ impl Model {
     }
 
     /// The parent array λ(i), for algorithms that only need the topology.
+    ///
+    /// # Panics
+    /// If `i` ≥ [`Self::dof`].
     #[inline]
     pub fn parent(&self, i: BodyId) -> Option<BodyId> {
         self.bodies[i].parent
@@ -398,12 +426,61 @@ impl ModelBuilder {
         }
     }
 
+    /// Finite entries, and E a proper rotation: |EᵀE − 1| ≤ 1e-9 entrywise (round-off of a
+    /// composed rpy is ~1e-16) and det E > 0.
     fn check_placement(name: &str, x: &Transform) -> Result<(), ModelError> {
-        if x.rot.iter().chain(x.trans.iter()).all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ModelError::BadPlacement { name: name.into() })
+        let bad = |reason: String| ModelError::BadPlacement {
+            name: name.into(),
+            reason,
+        };
+        if let Some(v) = x.rot.iter().chain(x.trans.iter()).find(|v| !v.is_finite()) {
+            return Err(bad(format!("non-finite entry {v}")));
         }
+        let deviation = (x.rot.tr_mul(&x.rot) - Mat3::identity()).abs().max();
+        if deviation > 1e-9 {
+            return Err(bad(format!(
+                "rotation is not orthonormal: max |EᵀE − 1| = {deviation:e}; allowed: ≤ 1e-9"
+            )));
+        }
+        let det = x.rot.determinant();
+        if det <= 0.0 {
+            return Err(bad(format!(
+                "rotation has determinant {det} (a reflection); allowed: +1"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Limits as [`JointLimits`] documents them: no NaN, lower ≤ upper, effort and velocity
+    /// ≥ 0 (infinite values are accepted as "no limit").
+    fn check_limits(joint: &Joint) -> Result<(), ModelError> {
+        let l = &joint.limits;
+        let bad = |reason: String| ModelError::BadLimits {
+            joint: joint.name.clone(),
+            reason,
+        };
+        let named = [
+            ("lower", l.lower),
+            ("upper", l.upper),
+            ("effort", l.effort),
+            ("velocity", l.velocity),
+        ];
+        if let Some((what, _)) = named.iter().find(|(_, v)| v.is_some_and(f64::is_nan)) {
+            return Err(bad(format!("{what} limit is NaN")));
+        }
+        if let (Some(lo), Some(hi)) = (l.lower, l.upper) {
+            if lo > hi {
+                return Err(bad(format!(
+                    "lower limit {lo} is above upper limit {hi}; allowed: lower ≤ upper"
+                )));
+            }
+        }
+        for (what, v) in &named[2..] {
+            if let Some(v) = v.filter(|v| *v < 0.0) {
+                return Err(bad(format!("{what} limit {v} is negative; allowed: ≥ 0")));
+            }
+        }
+        Ok(())
     }
 
     fn check_inertia(name: &str, inertia: &SpatialInertia) -> Result<(), ModelError> {
@@ -427,6 +504,12 @@ impl ModelBuilder {
         inertia: SpatialInertia,
     ) -> Result<BodyId, ModelError> {
         let name = name.into();
+        let gravity = self.model.gravity_mps2;
+        if !gravity.iter().all(|g| g.is_finite()) {
+            return Err(ModelError::BadGravity {
+                gravity_mps2: gravity.into(),
+            });
+        }
         self.check_name(&name)?;
         if self.model.bodies.iter().any(|b| b.joint.name == joint.name) {
             return Err(ModelError::DuplicateName(joint.name));
@@ -434,7 +517,10 @@ impl ModelBuilder {
         self.check_parent(&name, parent)?;
         Self::check_placement(&name, &placement)?;
         Self::check_inertia(&name, &inertia)?;
-        let n = joint.axis.norm();
+        Self::check_limits(&joint)?;
+        // Scaled first, so that a large finite axis does not overflow the norm.
+        let scale = joint.axis.amax();
+        let n = scale * (joint.axis / scale).norm();
         if !n.is_finite() || n < 1e-12 {
             return Err(ModelError::BadAxis(joint.name));
         }
@@ -447,7 +533,10 @@ impl ModelBuilder {
         if !joint.armature.is_finite() || joint.armature < 0.0 {
             return Err(ModelError::BadInertia {
                 name: joint.name,
-                reason: format!("armature {} must be finite and ≥ 0", joint.armature),
+                reason: format!(
+                    "joint armature {} (kg·m² or kg); allowed: finite and ≥ 0",
+                    joint.armature
+                ),
             });
         }
         let axis_rotation = match (joint.kind, joint.aligned_axis) {

@@ -437,7 +437,8 @@ mod tests {
 
     #[test]
     fn point_velocity_from_spatial_velocity() {
-        // A body spinning at ω about an axis through p has v(origin) = −ω × p... : v_O = ω × (O − p).
+        // A body spinning at ω about an axis through p: the body-fixed point at the origin O
+        // moves at v_O = ω × (O − p) = −ω × p.
         let w = Vec3::new(0.0, 0.0, 2.0);
         let p = Vec3::new(1.0, 0.0, 0.0);
         let m = Motion::new(w, w.cross(&(Vec3::zeros() - p)));

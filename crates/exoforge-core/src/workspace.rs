@@ -60,7 +60,43 @@ impl Workspace {
         }
     }
 
+    /// Number of degrees of freedom of the model the workspace was built for.
+    pub fn dof(&self) -> usize {
+        self.tau.len()
+    }
+
+    /// Whether the workspace was built with the planar fast path's buffers.
+    pub fn has_planar_buffers(&self) -> bool {
+        self.planar.rot.len() == self.tau.len()
+    }
+
+    /// Whether this workspace can serve `model`: built for the same number of dof, and with the
+    /// planar buffers if `model` takes the planar fast path ([`Workspace::new`] of `model`, or
+    /// of a model with the same dof and path, always fits).
+    pub fn fits(&self, model: &Model) -> bool {
+        self.dof() == model.dof() && (self.has_planar_buffers() || !model.is_planar())
+    }
+
+    /// Panics with the contract's message unless [`Self::fits`] `model` (two comparisons; for
+    /// the algorithms that return no `Result`).
+    #[inline]
+    pub(crate) fn assert_fits(&self, model: &Model) {
+        assert!(
+            self.fits(model),
+            "workspace built for {} dof (planar buffers: {}) used with model '{}' of {} dof \
+             (planar fast path: {}): create it with Workspace::new(model)",
+            self.dof(),
+            self.has_planar_buffers(),
+            model.name(),
+            model.dof(),
+            model.is_planar()
+        );
+    }
+
     /// ⁱX_0 of body i as left by the last [`crate::kinematics::forward_kinematics`] call.
+    ///
+    /// # Panics
+    /// If `i` ≥ [`Self::dof`].
     pub fn body_transform(&self, i: usize) -> &Transform {
         &self.x_world[i]
     }

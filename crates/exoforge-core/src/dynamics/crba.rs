@@ -8,9 +8,14 @@ use nalgebra::DMatrix;
 /// H(q) by the CRBA: composite inertias I^c_λ += ⁱX_λᵀ I^c_i ⁱX_λ from the leaves inward, then
 /// Hᵢᵢ = Sᵢᵀ I^c_i Sᵢ + armatureᵢ and Hᵢⱼ = Sⱼᵀ (ʲXᵢᵀ I^c_i Sᵢ) for every ancestor j of i.
 /// Entries between bodies on different branches are zero.
+///
+/// # Panics
+/// If q does not have [`Model::dof`] entries or `ws` was not built for the model
+/// ([`Workspace::fits`]); [`super::forward_dynamics`] returns these as errors.
 pub fn crba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w DMatrix<f64> {
     let n = model.dof();
     assert_eq!(q.len(), n, "q has {} entries, model {n} dof", q.len());
+    ws.assert_fits(model);
     for (i, body) in model.bodies.iter().enumerate() {
         ws.x_parent[i] = body.joint.transform(&body.placement, q[i]);
     }
@@ -28,8 +33,12 @@ pub fn crba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w DMatrix<
 /// u = ʲX_p S_p (S_p seen from j), H_pc = Sₚᵀ ʲX_pᵀ F_c = u·F_c and p's share of j's composite
 /// is Sₚᵀ ʲX_pᵀ I^c_j ʲX_p Sₚ = u·(I^c_j u) — one motion transform instead of a force transform
 /// per column and an inertia transform.
+///
+/// # Panics
+/// If `ws` was not built for the model ([`Workspace::fits`]).
 pub fn crba_on_transforms<'w>(model: &Model, ws: &'w mut Workspace) -> &'w DMatrix<f64> {
     let n = model.dof();
+    ws.assert_fits(model);
     for (composite, body) in ws.composite.iter_mut().zip(&model.bodies) {
         *composite = body.inertia;
     }

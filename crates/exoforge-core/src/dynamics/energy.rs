@@ -6,7 +6,13 @@ use crate::spatial::Motion;
 use crate::workspace::Workspace;
 
 /// T = Σ ½ vᵢᵀ Iᵢ vᵢ + Σ ½ armatureᵢ q̇ᵢ² (J), with vᵢ the body velocities.
+///
+/// # Panics
+/// If q or q̇ does not have [`Model::dof`] entries or `ws` was not built for the model
+/// ([`Workspace::fits`]).
 pub fn kinetic_energy(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64]) -> f64 {
+    let n = model.dof();
+    assert_eq!(qd.len(), n, "q̇ has {} entries, model {n} dof", qd.len());
     forward_kinematics(model, ws, q);
     let mut energy = 0.0;
     for (i, body) in model.bodies.iter().enumerate() {
@@ -20,6 +26,9 @@ pub fn kinetic_energy(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64]) 
 }
 
 /// V = −Σ mᵢ g·cᵢ (J), zero at the world origin.
+///
+/// # Panics
+/// As [`forward_kinematics`].
 pub fn potential_energy(model: &Model, ws: &mut Workspace, q: &[f64]) -> f64 {
     forward_kinematics(model, ws, q);
     -(0..model.dof())

@@ -1,39 +1,18 @@
 //! Forward dynamics q̈ = H(q)⁻¹(τ − C(q,q̇)q̇ − G(q) + Σ Jᵀf_ext), by the CRBA and a sparse
 //! LᵀL factorisation that follows the tree's branches (RBDA §6.5, Tables 6.3 and 6.4).
 
+use super::checks::{check_external_forces, check_state, check_workspace, DynamicsError};
 use super::crba::crba;
 use super::rnea::{rnea_impl, ExternalForce};
 use crate::model::Model;
 use crate::workspace::Workspace;
-use thiserror::Error;
-
-/// Why [`forward_dynamics`] returned no q̈.
-#[derive(Debug, Error, PartialEq)]
-pub enum DynamicsError {
-    /// An input holds a NaN or infinite entry.
-    #[error("forward dynamics: {what} has a non-finite entry ({value}) at index {index}")]
-    NonFinite {
-        /// Which input: "q", "q̇" or "τ".
-        what: &'static str,
-        /// Index (dof) of its first non-finite entry.
-        index: usize,
-        /// That entry.
-        value: f64,
-    },
-    #[error(
-        "the mass matrix is singular at joint '{joint}' (pivot {pivot:e}): a massless body \
-         moved by a joint without armature has no defined acceleration"
-    )]
-    /// A pivot of the LᵀL factorisation of H(q) is not above 1e-14 · maxᵢ |Hᵢᵢ| (or is NaN).
-    SingularMassMatrix {
-        /// Name of the joint (dof) whose pivot failed.
-        joint: String,
-        /// The pivot Hₖₖ after the elimination of its descendants (kg·m² or kg).
-        pivot: f64,
-    },
-}
 
 /// Solves H(q) q̈ = τ − ID(q, q̇, 0, f_ext) and returns q̈.
+///
+/// Checks its inputs first (no panic on any of them): q, q̇ and τ must have the model's dof
+/// entries ([`DynamicsError::WrongLength`]) and be finite ([`DynamicsError::NonFinite`]), the
+/// workspace must fit the model ([`DynamicsError::WorkspaceMismatch`]), and the external forces
+/// must pass [`super::check_external_forces`].
 pub fn forward_dynamics<'w>(
     model: &Model,
     ws: &'w mut Workspace,
@@ -42,17 +21,9 @@ pub fn forward_dynamics<'w>(
     tau: &[f64],
     external: &[ExternalForce],
 ) -> Result<&'w [f64], DynamicsError> {
-    let n = model.dof();
-    assert_eq!(tau.len(), n, "τ has {} entries, model {n} dof", tau.len());
-    for (what, values) in [("q", q), ("q̇", qd), ("τ", tau)] {
-        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
-            return Err(DynamicsError::NonFinite {
-                what,
-                index,
-                value: values[index],
-            });
-        }
-    }
+    check_state(model, &[("q", q), ("q̇", qd), ("τ", tau)])?;
+    check_workspace(model, ws)?;
+    check_external_forces(model, external)?;
     rnea_impl(model, ws, q, Some(qd), None, external);
     for ((qdd, applied), bias) in ws.qdd.iter_mut().zip(tau).zip(&ws.tau) {
         *qdd = applied - bias;

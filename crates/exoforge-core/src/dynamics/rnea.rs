@@ -38,7 +38,15 @@ impl ExternalForce {
 /// vᵢ = ⁱX_λ v_λ + Sᵢq̇ᵢ; aᵢ = ⁱX_λ a_λ + Sᵢq̈ᵢ + vᵢ × Sᵢq̇ᵢ (a₀ = −g);
 /// fᵢ = Iᵢaᵢ + vᵢ ×* Iᵢvᵢ − ⁱX₀* f_extᵢ; τᵢ = Sᵢᵀfᵢ + armatureᵢ q̈ᵢ; f_λ += ⁱX_λᵀ fᵢ.
 ///
-/// Returns τ (N·m for revolute, N for prismatic joints), in body order.
+/// Returns τ (N·m for revolute, N for prismatic joints), in body order. Non-finite inputs give
+/// non-finite torques ([`super::forward_dynamics`] checks them; check user forces once with
+/// [`super::check_external_forces`]).
+///
+/// # Panics
+/// If q, q̇ or q̈ does not have [`Model::dof`] entries, if an external force's `body` is not a
+/// body index of the model, or if `ws` was not built for the model ([`Workspace::fits`]): a
+/// hot-path function whose inputs the caller sizes once, so the contract is asserted, not
+/// returned.
 pub fn rnea<'w>(
     model: &Model,
     ws: &'w mut Workspace,
@@ -51,11 +59,17 @@ pub fn rnea<'w>(
 }
 
 /// Gravity torques G(q) = ID(q, 0, 0).
+///
+/// # Panics
+/// As [`rnea`].
 pub fn gravity_torques<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w [f64] {
     rnea_impl(model, ws, q, None, None, &[])
 }
 
 /// Nonlinear effects C(q, q̇)q̇ + G(q) = ID(q, q̇, 0).
+///
+/// # Panics
+/// As [`rnea`].
 pub fn nonlinear_effects<'w>(
     model: &Model,
     ws: &'w mut Workspace,
@@ -76,14 +90,18 @@ pub(crate) fn rnea_impl<'w>(
 ) -> &'w [f64] {
     let n = model.dof();
     assert_eq!(q.len(), n, "q has {} entries, model {n} dof", q.len());
-    assert!(
-        qd.is_none_or(|v| v.len() == n),
-        "q̇ length differs from model dof {n}"
-    );
-    assert!(
-        qdd.is_none_or(|v| v.len() == n),
-        "q̈ length differs from model dof {n}"
-    );
+    for (what, v) in [("q̇", qd), ("q̈", qdd)] {
+        if let Some(v) = v {
+            assert_eq!(v.len(), n, "{what} has {} entries, model {n} dof", v.len());
+        }
+    }
+    ws.assert_fits(model);
+    if let Some((k, e)) = external.iter().enumerate().find(|(_, e)| e.body >= n) {
+        panic!(
+            "external force {k}: body index {} does not exist; allowed: 0..{n}",
+            e.body
+        );
+    }
     if let Some(planar) = &model.planar {
         rnea_planar(
             model,
