@@ -483,7 +483,19 @@ impl ModelBuilder {
         Ok(())
     }
 
+    /// [`validate_inertia`] of the CoM inertia, plus: a massless inertia has no first moment
+    /// (h = m·c = 0; [`SpatialInertia::com`] would otherwise drop it silently).
     fn check_inertia(name: &str, inertia: &SpatialInertia) -> Result<(), ModelError> {
+        let h = &inertia.first_moment_kgm;
+        if inertia.mass_kg == 0.0 && h.iter().any(|v| *v != 0.0) {
+            return Err(ModelError::BadInertia {
+                name: name.into(),
+                reason: format!(
+                    "first moment ({}, {}, {}) kg·m with mass 0 kg; allowed: 0 when massless",
+                    h.x, h.y, h.z
+                ),
+            });
+        }
         let scale = inertia.inertia_origin_kgm2.abs().max();
         validate_inertia_scaled(&inertia.inertia_com(), inertia.mass_kg, scale).map_err(|reason| {
             ModelError::BadInertia {

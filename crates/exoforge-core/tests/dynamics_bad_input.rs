@@ -115,6 +115,36 @@ fn bad_armature_is_reported_as_an_armature() {
 }
 
 #[test]
+fn a_massless_inertia_with_a_first_moment_is_rejected() {
+    let inertia = SpatialInertia {
+        mass_kg: 0.0,
+        first_moment_kgm: Vec3::new(0.0, 0.5, 0.0),
+        inertia_origin_kgm2: Mat3::identity() * 0.01,
+    };
+    let expected = ModelError::BadInertia {
+        name: "a".into(),
+        reason: "first moment (0, 0.5, 0) kg·m with mass 0 kg; allowed: 0 when massless".into(),
+    };
+    let joint = Joint::revolute("j", Vec3::z());
+    let err = builder()
+        .add_body("a", None, joint, Transform::identity(), inertia)
+        .unwrap_err();
+    assert_eq!(err, expected);
+    let err = builder()
+        .add_fixed("a", None, Transform::identity(), inertia)
+        .unwrap_err();
+    assert_eq!(err, expected);
+    // Massless and without a first moment is fine (a frame-only link).
+    let massless = SpatialInertia {
+        first_moment_kgm: Vec3::zeros(),
+        ..inertia
+    };
+    assert!(builder()
+        .add_fixed("a", None, Transform::identity(), massless)
+        .is_ok());
+}
+
+#[test]
 fn non_finite_gravity_is_rejected_at_the_first_body() {
     let mut b = ModelBuilder::new("t", Vec3::new(0.0, f64::NAN, -9.81));
     let err = b
@@ -243,12 +273,12 @@ fn forward_dynamics_reports_wrong_lengths() {
         let n = model.dof();
         let mut ws = Workspace::new(&model);
         let (ok, short, long) = (vec![0.1; n], vec![0.1; n - 1], vec![0.1; n + 1]);
-        let cases: [(&[f64], &[f64], &[f64], &str, usize); 3] = [
-            (&short, &ok, &ok, "q", n - 1),
-            (&ok, &long, &ok, "q̇", n + 1),
-            (&ok, &ok, &short, "τ", n - 1),
+        let cases = [
+            ([&short, &ok, &ok], "q", n - 1),
+            ([&ok, &long, &ok], "q̇", n + 1),
+            ([&ok, &ok, &short], "τ", n - 1),
         ];
-        for (q, qd, tau, what, given) in cases {
+        for ([q, qd, tau], what, given) in cases {
             let err = forward_dynamics(&model, &mut ws, q, qd, tau, &[]).unwrap_err();
             assert_eq!(
                 err,
