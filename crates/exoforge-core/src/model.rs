@@ -28,6 +28,8 @@ pub enum JointKind {
 }
 
 /// Optional position/effort/velocity limits of a joint (SI units of the joint).
+/// [`ModelBuilder::add_body`] requires no NaN, lower ≤ upper and effort, velocity ≥ 0
+/// ([`ModelError::BadLimits`]).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize)]
 pub struct JointLimits {
     /// Lower position limit of q (rad or m); `None` = unbounded.
@@ -196,9 +198,17 @@ pub enum ModelError {
         /// Number of bodies added so far (valid parent indices are 0..count).
         count: usize,
     },
-    #[error("joint '{0}': axis must be a finite non-zero vector")]
-    /// The joint (named) has a non-finite axis or one of norm < 1e-12.
-    BadAxis(String),
+    #[error(
+        "joint '{joint}': axis ({}, {}, {}); allowed: finite with norm ≥ 1e-12",
+        .axis[0], .axis[1], .axis[2]
+    )]
+    /// The joint has a non-finite axis or one of norm < 1e-12.
+    BadAxis {
+        /// Name of the joint.
+        joint: String,
+        /// The axis given.
+        axis: [f64; 3],
+    },
     #[error("'{name}': non-physical inertia: {reason}")]
     /// A body's or welded part's inertia fails [`validate_inertia`], or a joint's armature is
     /// non-finite or negative (the reason then starts with "joint armature").
@@ -507,6 +517,11 @@ impl ModelBuilder {
 
     /// Adds a movable body named `name` under `parent` (None = world) through `joint`, whose
     /// frame sits at `placement` (ʲX_parent at q = 0); `inertia` is in the body frame.
+    ///
+    /// # Errors
+    /// [`ModelError::BadGravity`] (the builder's gravity), [`ModelError::DuplicateName`],
+    /// [`ModelError::UnknownParent`], [`ModelError::BadPlacement`], [`ModelError::BadInertia`]
+    /// (inertia or armature), [`ModelError::BadLimits`], [`ModelError::BadAxis`].
     pub fn add_body(
         &mut self,
         name: impl Into<String>,
@@ -534,7 +549,10 @@ impl ModelBuilder {
         let scale = joint.axis.amax();
         let n = scale * (joint.axis / scale).norm();
         if !n.is_finite() || n < 1e-12 {
-            return Err(ModelError::BadAxis(joint.name));
+            return Err(ModelError::BadAxis {
+                joint: joint.name,
+                axis: joint.axis.into(),
+            });
         }
         joint.axis /= n;
         // Exactly aligned only (the other components zero), so that the shortcuts give the
@@ -568,6 +586,10 @@ impl ModelBuilder {
 
     /// Welds a rigid part to `parent` (None = world) at `placement` (ᶠX_parent): its inertia
     /// (given in the part's own frame) is added to the parent and the part becomes a [`Frame`].
+    ///
+    /// # Errors
+    /// [`ModelError::DuplicateName`], [`ModelError::UnknownParent`],
+    /// [`ModelError::BadPlacement`], [`ModelError::BadInertia`].
     pub fn add_fixed(
         &mut self,
         name: impl Into<String>,

@@ -262,7 +262,28 @@ fn a_large_finite_axis_is_normalised_not_rejected() {
             link(1.0),
         )
         .unwrap_err();
-    assert_eq!(err, ModelError::BadAxis("j".into()));
+    assert_eq!(
+        err,
+        ModelError::BadAxis {
+            joint: "j".into(),
+            axis: [f64::INFINITY, 0.0, 0.0]
+        }
+    );
+    assert_eq!(
+        err.to_string(),
+        "joint 'j': axis (inf, 0, 0); allowed: finite with norm ≥ 1e-12"
+    );
+    let tiny = Joint::revolute("j", Vec3::new(0.0, 0.0, 1e-13));
+    let err = builder()
+        .add_body("a", None, tiny, Transform::identity(), link(1.0))
+        .unwrap_err();
+    assert_eq!(
+        err,
+        ModelError::BadAxis {
+            joint: "j".into(),
+            axis: [0.0, 0.0, 1e-13]
+        }
+    );
 }
 
 // ---- forward dynamics: every bad input is an error ------------------------------------------

@@ -14,7 +14,8 @@ pub enum DynamicsError {
     /// An input holds a NaN or infinite entry.
     #[error("forward dynamics: {what} has a non-finite entry ({value}) at index {index}")]
     NonFinite {
-        /// Which input: "q", "q̇" or "τ".
+        /// Which input: "q", "q̇" or "τ" ([`super::forward_dynamics`]), or the control
+        /// reduction's "reduced state or torque".
         what: &'static str,
         /// Index (dof) of its first non-finite entry.
         index: usize,
