@@ -81,8 +81,15 @@ impl Workspace {
     /// the algorithms that return no `Result`).
     #[inline]
     pub(crate) fn assert_fits(&self, model: &Model) {
-        assert!(
-            self.fits(model),
+        if !self.fits(model) {
+            self.mismatch(model)
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mismatch(&self, model: &Model) -> ! {
+        panic!(
             "workspace built for {} dof (planar buffers: {}) used with model '{}' of {} dof \
              (planar fast path: {}): create it with Workspace::new(model)",
             self.dof(),
@@ -90,7 +97,7 @@ impl Workspace {
             model.name(),
             model.dof(),
             model.is_planar()
-        );
+        )
     }
 
     /// ⁱX_0 of body i as left by the last [`crate::kinematics::forward_kinematics`] call.

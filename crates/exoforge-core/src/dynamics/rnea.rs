@@ -79,6 +79,22 @@ pub fn nonlinear_effects<'w>(
     rnea_impl(model, ws, q, Some(qd), None, &[])
 }
 
+#[cold]
+#[inline(never)]
+fn wrong_length(n: usize, q: usize, qd: usize, qdd: usize) -> ! {
+    let (what, given) = [("q", q), ("q̇", qd), ("q̈", qdd)]
+        .into_iter()
+        .find(|&(_, len)| len != n)
+        .unwrap_or(("q", q));
+    panic!("{what} has {given} entries, model {n} dof")
+}
+
+#[cold]
+#[inline(never)]
+fn unknown_body(force: usize, body: usize, count: usize) -> ! {
+    panic!("external force {force}: body index {body} does not exist; allowed: 0..{count}")
+}
+
 /// RNEA with q̇ = 0 and/or q̈ = 0 when `None`, which skips those terms.
 pub(crate) fn rnea_impl<'w>(
     model: &Model,
@@ -89,18 +105,13 @@ pub(crate) fn rnea_impl<'w>(
     external: &[ExternalForce],
 ) -> &'w [f64] {
     let n = model.dof();
-    assert_eq!(q.len(), n, "q has {} entries, model {n} dof", q.len());
-    for (what, v) in [("q̇", qd), ("q̈", qdd)] {
-        if let Some(v) = v {
-            assert_eq!(v.len(), n, "{what} has {} entries, model {n} dof", v.len());
-        }
+    let length = |v: Option<&[f64]>| v.map_or(n, <[f64]>::len);
+    if q.len() != n || length(qd) != n || length(qdd) != n {
+        wrong_length(n, q.len(), length(qd), length(qdd));
     }
     ws.assert_fits(model);
-    if let Some((k, e)) = external.iter().enumerate().find(|(_, e)| e.body >= n) {
-        panic!(
-            "external force {k}: body index {} does not exist; allowed: 0..{n}",
-            e.body
-        );
+    if let Some(k) = external.iter().position(|e| e.body >= n) {
+        unknown_body(k, external[k].body, n);
     }
     if let Some(planar) = &model.planar {
         rnea_planar(
