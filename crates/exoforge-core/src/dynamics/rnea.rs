@@ -38,7 +38,15 @@ impl ExternalForce {
 /// vᵢ = ⁱX_λ v_λ + Sᵢq̇ᵢ; aᵢ = ⁱX_λ a_λ + Sᵢq̈ᵢ + vᵢ × Sᵢq̇ᵢ (a₀ = −g);
 /// fᵢ = Iᵢaᵢ + vᵢ ×* Iᵢvᵢ − ⁱX₀* f_extᵢ; τᵢ = Sᵢᵀfᵢ + armatureᵢ q̈ᵢ; f_λ += ⁱX_λᵀ fᵢ.
 ///
-/// Returns τ (N·m for revolute, N for prismatic joints), in body order.
+/// Returns τ (N·m for revolute, N for prismatic joints), in body order. Non-finite inputs give
+/// non-finite torques ([`super::forward_dynamics`] checks them; check user forces once with
+/// [`super::check_external_forces`]).
+///
+/// # Panics
+/// If q, q̇ or q̈ does not have [`Model::dof`] entries, if an external force's `body` is not a
+/// body index of the model, or if `ws` was not built for the model ([`Workspace::fits`]): a
+/// hot-path function whose inputs the caller sizes once, so the contract is asserted, not
+/// returned.
 pub fn rnea<'w>(
     model: &Model,
     ws: &'w mut Workspace,
@@ -51,11 +59,17 @@ pub fn rnea<'w>(
 }
 
 /// Gravity torques G(q) = ID(q, 0, 0).
+///
+/// # Panics
+/// As [`rnea`].
 pub fn gravity_torques<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w [f64] {
     rnea_impl(model, ws, q, None, None, &[])
 }
 
 /// Nonlinear effects C(q, q̇)q̇ + G(q) = ID(q, q̇, 0).
+///
+/// # Panics
+/// As [`rnea`].
 pub fn nonlinear_effects<'w>(
     model: &Model,
     ws: &'w mut Workspace,
@@ -63,6 +77,22 @@ pub fn nonlinear_effects<'w>(
     qd: &[f64],
 ) -> &'w [f64] {
     rnea_impl(model, ws, q, Some(qd), None, &[])
+}
+
+#[cold]
+#[inline(never)]
+fn wrong_length(n: usize, q: usize, qd: usize, qdd: usize) -> ! {
+    let (what, given) = [("q", q), ("q̇", qd), ("q̈", qdd)]
+        .into_iter()
+        .find(|&(_, len)| len != n)
+        .unwrap_or(("q", q));
+    panic!("{what} has {given} entries, model {n} dof")
+}
+
+#[cold]
+#[inline(never)]
+fn unknown_body(force: usize, body: usize, count: usize) -> ! {
+    panic!("external force {force}: body index {body} does not exist; allowed: 0..{count}")
 }
 
 /// RNEA with q̇ = 0 and/or q̈ = 0 when `None`, which skips those terms.
@@ -75,15 +105,14 @@ pub(crate) fn rnea_impl<'w>(
     external: &[ExternalForce],
 ) -> &'w [f64] {
     let n = model.dof();
-    assert_eq!(q.len(), n, "q has {} entries, model {n} dof", q.len());
-    assert!(
-        qd.is_none_or(|v| v.len() == n),
-        "q̇ length differs from model dof {n}"
-    );
-    assert!(
-        qdd.is_none_or(|v| v.len() == n),
-        "q̈ length differs from model dof {n}"
-    );
+    let length = |v: Option<&[f64]>| v.map_or(n, <[f64]>::len);
+    if q.len() != n || length(qd) != n || length(qdd) != n {
+        wrong_length(n, q.len(), length(qd), length(qdd));
+    }
+    ws.assert_fits(model);
+    if let Some(k) = external.iter().position(|e| e.body >= n) {
+        unknown_body(k, external[k].body, n);
+    }
     if let Some(planar) = &model.planar {
         rnea_planar(
             model,
