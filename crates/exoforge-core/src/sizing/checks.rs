@@ -52,25 +52,40 @@ pub enum LifeConvention {
 /// at its output (torques, speeds, k_t·N_int, J·N_int²) and `needs_gearbox` is false.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct MotorSpec {
+    /// The part's catalog key.
     pub key: String,
+    /// Motor kind as the catalog names it (`brushless`, `brushed`, `frameless`,
+    /// `quasi-direct-drive`); for the record, no check reads it.
     pub kind: String,
+    /// Nominal voltage U_n (V): the voltage the stall torque and no-load speed are given at.
     pub nominal_voltage_v: Option<f64>,
+    /// No-load speed ω₀ at the nominal voltage (rad/s).
     pub no_load_speed_radps: Option<f64>,
     /// Max. continuous torque (nominal, else continuous stall torque).
     pub continuous_torque_nm: Option<f64>,
+    /// Stall torque T_s at the nominal voltage (N·m).
     pub stall_torque_nm: Option<f64>,
     /// Rated peak (momentary) torque.
     pub peak_torque_nm: Option<f64>,
     /// Maximum permissible (mechanical) speed.
     pub max_speed_radps: Option<f64>,
+    /// Torque constant k_t (N·m/A); also taken as the back-EMF constant (V·s/rad).
     pub torque_constant_nm_per_a: Option<f64>,
+    /// Terminal resistance R at 25 °C (Ω, phase to phase).
     pub terminal_resistance_ohm: Option<f64>,
+    /// Rotor moment of inertia J_rotor (kg·m²).
     pub rotor_inertia_kgm2: Option<f64>,
+    /// Thermal resistance winding–housing R_th,wh (K/W).
     pub thermal_resistance_winding_housing_k_per_w: Option<f64>,
+    /// Thermal resistance housing–ambient R_th,ha (K/W).
     pub thermal_resistance_housing_ambient_k_per_w: Option<f64>,
+    /// Maximum permissible winding temperature (K).
     pub max_winding_temperature_k: Option<f64>,
+    /// Mass (kg).
     pub mass_kg: Option<f64>,
+    /// Price in `currency`, as printed.
     pub price: Option<f64>,
+    /// ISO 4217 code of the price.
     pub currency: Option<String>,
     /// False for an actuator with an integrated gear (evaluated without an external gearbox).
     pub needs_gearbox: bool,
@@ -79,26 +94,43 @@ pub struct MotorSpec {
 /// A gearbox as the sizing sees it.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct GearboxSpec {
+    /// The part's catalog key.
     pub key: String,
+    /// Gearbox kind as the catalog names it (`strain-wave`, `planetary`, `cycloidal`); for the
+    /// record, no check reads it.
     pub kind: String,
     /// Input speed / output speed, ≥ 1.
     pub ratio: f64,
     /// Fraction; `None`: [`Settings::default_gear_efficiency`] is assumed.
     pub efficiency: Option<f64>,
+    /// Limit for the average load torque T_av (N·m).
     pub average_torque_limit_nm: Option<f64>,
+    /// Limit for repeated peak torque, start and stop (N·m).
     pub repeated_peak_torque_nm: Option<f64>,
+    /// Limit for momentary peak torque, collision or emergency stop (N·m).
     pub momentary_peak_torque_nm: Option<f64>,
+    /// Maximum input speed (rad/s).
     pub max_input_speed_radps: Option<f64>,
+    /// Limit for the average input speed (rad/s).
     pub average_input_speed_radps: Option<f64>,
+    /// Moment of inertia at the input J_gear,in (kg·m²); `None` is taken as 0.
     pub input_inertia_kgm2: Option<f64>,
+    /// Rated output torque T_rated (N·m): the torque of the rated life, and the limit for
+    /// average torque where that is missing.
     pub rated_torque_nm: Option<f64>,
+    /// Input speed n_rated of the rated life (rad/s).
     pub rated_input_speed_radps: Option<f64>,
+    /// Rated life at the rated torque and input speed (h), as `life_convention` defines it.
     pub rated_life_h: Option<f64>,
+    /// What `rated_life_h` means; `None` is taken as L10.
     pub life_convention: Option<LifeConvention>,
     /// The rated life is an assumption of the caller, not the part's datasheet.
     pub life_assumed: bool,
+    /// Mass (kg).
     pub mass_kg: Option<f64>,
+    /// Price in `currency`, as printed.
     pub price: Option<f64>,
+    /// ISO 4217 code of the price.
     pub currency: Option<String>,
 }
 
@@ -129,6 +161,7 @@ pub struct Settings {
     pub required_life_l10_h: f64,
     /// Gear efficiency where the catalog gives none (fraction).
     pub default_gear_efficiency: f64,
+    /// What to do with a motor whose rotor inertia is unknown (default: reject it).
     pub rotor_inertia_policy: RotorInertiaPolicy,
     /// Housing, bearings, fasteners added to motor + gearbox mass (kg).
     pub housing_mass_kg: f64,
@@ -159,6 +192,8 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// Every setting within its allowed range and finite, else the first that is not, as
+    /// [`SizingError::OutOfRange`] with the field's input key (`supply_voltage_V`, …).
     pub fn validate(&self) -> Result<(), SizingError> {
         let w = "drive settings";
         let s = self;
@@ -232,27 +267,66 @@ impl Settings {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CheckId {
+    /// Reflected drive inertia (J_rotor + J_gear,in)·N² at the joint (kg·m²) ≤
+    /// [`Settings::max_reflected_inertia_ratio`] × the limb's own inertia about the joint;
+    /// reported without a limit when no limb inertia is given or the drive goes slack in swing.
+    /// Catalog: `rotor_inertia_kgm2` (required under [`RotorInertiaPolicy::Reject`]).
     RotorInertia,
+    /// RMS motor torque over the cycle (N·m) ≤ the max. continuous torque
+    /// (`nominal_torque_Nm`, else `continuous_stall_torque_Nm`; required).
     MotorRmsTorque,
+    /// Peak motor torque max |τ_m| (N·m) ≤ the smaller of [`Settings::stall_torque_fraction`] ×
+    /// catalog `stall_torque_Nm` and the rated `peak_torque_Nm` (either alone where the other
+    /// is missing; one required).
     MotorPeakTorque,
+    /// Peak motor torque max |τ_m| (N·m) ≤ [`Settings::driver_current_limit_a`] × k_t
+    /// (catalog `torque_constant_Nm_per_A`; not checked without it).
     DriverCurrentLimit,
+    /// Voltage needed over the supply voltage, max |τ_m/T_s(U) + ω_m/ω₀(U)| (V/V), ≤ 1: the
+    /// stall-torque–no-load-speed line scaled to the supply voltage (`nominal_voltage_V` with
+    /// `stall_torque_Nm` and `no_load_speed_radps`, else k_t·U/R and U/k_t; required).
     TorqueSpeedEnvelope,
+    /// Peak motor speed N·max |q̇| (rad/s) ≤ the maximum permissible speed
+    /// (`max_speed_radps`; not checked without it).
     MotorMaxSpeed,
+    /// Steady winding temperature at the RMS current τ_m,rms/k_t (K; maxon's formula with
+    /// copper's α, [`winding_temperature_k`]) ≤ `max_winding_temperature_K`; thermal runaway
+    /// fails. Not checked without k_t, R, both thermal resistances and the maximum.
     WindingTemperature,
+    /// Motor torque holding the static posture |τ_h|/(N·η) (N·m) ≤ the max. continuous torque
+    /// (required, as for [`CheckId::MotorRmsTorque`]).
     HoldTorque,
+    /// Steady winding temperature at the holding current |τ_h|/(N·η·k_t) (K) ≤
+    /// `max_winding_temperature_K` (figures as for [`CheckId::WindingTemperature`]).
     HoldWindingTemperature,
+    /// Motor + gearbox + housing mass (kg): known, no limit (`mass_kg` of each part required:
+    /// the mass-feedback loop needs it).
     Mass,
+    /// Harmonic Drive's average load torque T_av, the cube mean of the output torque (N·m) ≤
+    /// `average_torque_limit_Nm`, else `rated_torque_Nm` (required).
     GearAverageTorque,
+    /// Peak output torque max |τ| (N·m) ≤ `repeated_peak_torque_Nm` (required).
     GearRepeatedPeakTorque,
+    /// Impact torque [`Settings::impact_factor`] × peak output torque (N·m) ≤ catalog
+    /// `momentary_peak_torque_Nm` (not checked without it).
     GearMomentaryPeakTorque,
+    /// Peak input speed N·max |q̇| (rad/s) ≤ `max_input_speed_radps` (not checked without it).
     GearMaxInputSpeed,
+    /// Mean input speed N·mean |q̇| (rad/s) ≤ `average_input_speed_radps` (not checked without
+    /// it).
     GearAverageInputSpeed,
+    /// L10 life by Harmonic Drive's cube law, L10 = L10,rated·(T_rated/T_av)³·(n_rated/n_av)
+    /// with n_av = N·mean |q̇| (h; an L50 rating ÷ 5; 10¹² h cap) ≥
+    /// [`Settings::required_life_l10_h`].
+    /// Not checked without `rated_life_s`, `rated_torque_Nm` and `rated_input_speed_radps`.
     GearLife,
 }
 
+/// Number of checks (the length of [`CheckId::ALL`]).
 pub const CHECK_COUNT: usize = 16;
 
 impl CheckId {
+    /// Every check in report order; `id as usize` is its index.
     pub const ALL: [CheckId; CHECK_COUNT] = [
         CheckId::RotorInertia,
         CheckId::MotorRmsTorque,
@@ -272,6 +346,7 @@ impl CheckId {
         CheckId::GearLife,
     ];
 
+    /// The check's name in reports and error messages (`motor-rms-torque`, …).
     pub const fn name(self) -> &'static str {
         match self {
             CheckId::RotorInertia => "rotor-inertia",
@@ -339,6 +414,7 @@ impl CheckId {
         }
     }
 
+    /// The unit of the check's value and limit.
     pub const fn unit(self) -> &'static str {
         match self {
             CheckId::RotorInertia => "kg·m²",
@@ -358,7 +434,9 @@ impl CheckId {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CheckStatus {
+    /// The value is within its limit.
     Pass,
+    /// The value exceeds its limit (or the winding runs away thermally): rejected.
     Fail,
     /// The catalog lacks a figure this (optional) check needs: not checked, not rejected.
     NotChecked,
@@ -373,14 +451,25 @@ pub enum CheckStatus {
 /// `note` any assumption it made.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Check {
+    /// Which check.
     pub id: CheckId,
+    /// `id`'s [`CheckId::name`].
     pub name: &'static str,
+    /// The figure checked, in `unit` (`None` where it could not be computed).
     pub value: Option<f64>,
+    /// The limit it is compared with, in `unit` (`None`: no limit).
     pub limit: Option<f64>,
+    /// Fraction of the limit left ([the conventions](super)): (limit − value)/limit, for the
+    /// life (value − limit)/limit, for temperatures of the allowed rise over ambient; −∞ on
+    /// thermal runaway.
     pub margin: Option<f64>,
+    /// Unit of `value` and `limit` ([`CheckId::unit`]).
     pub unit: &'static str,
+    /// The outcome.
     pub status: CheckStatus,
+    /// The catalog fields it lacks (column names; empty if none).
     pub missing: &'static str,
+    /// Any assumption it made or why it has no limit (empty if none).
     pub note: &'static str,
 }
 
@@ -478,23 +567,30 @@ pub fn winding_temperature_k(
 /// The checks of one candidate, in [`CheckId::ALL`] order (fixed size: no allocation).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Evaluation {
+    /// Every check, at index `id as usize`.
     pub checks: [Check; CHECK_COUNT],
     /// External ratio (1 without a gearbox).
     pub ratio: f64,
     /// Efficiency used.
     pub efficiency: f64,
+    /// The gearbox gives no efficiency: [`Settings::default_gear_efficiency`] was used.
     pub efficiency_assumed: bool,
     /// (J_rotor + J_gear,in)·N² at the joint (kg·m²), if known.
     pub reflected_inertia_kgm2: Option<f64>,
+    /// Motor + gearbox + housing mass (kg); `None` if a part's mass is unknown.
     pub mass_kg: Option<f64>,
     /// Motor + gearbox price where both are known (and in one currency).
     pub price: Option<f64>,
+    /// RMS motor torque over the cycle, √(Σ wᵢ τ_m,i² / Σ wᵢ) (N·m).
     pub rms_motor_torque_nm: f64,
+    /// Peak motor torque max |τ_m| over the samples (N·m).
     pub peak_motor_torque_nm: f64,
+    /// Peak motor speed N·max |q̇| (rad/s).
     pub peak_motor_speed_radps: f64,
 }
 
 impl Evaluation {
+    /// The check `id`.
     pub fn check(&self, id: CheckId) -> &Check {
         &self.checks[id as usize]
     }
@@ -518,6 +614,7 @@ impl Evaluation {
             .filter(|c| c.margin.is_some())
             .min_by(|a, b| a.margin.unwrap().total_cmp(&b.margin.unwrap()))
     }
+    /// The checks that reject the candidate ([`Check::rejects`]), in [`CheckId::ALL`] order.
     pub fn failed(&self) -> impl Iterator<Item = &Check> {
         self.checks.iter().filter(|c| c.rejects())
     }
@@ -637,6 +734,8 @@ pub struct MotorDemand {
 }
 
 impl MotorDemand {
+    /// `p` prepared: each sample split into driving (τ·q̇ ≥ 0) and back-driven parts, the six
+    /// weighted sums, the undominated and witness samples, the maxima per set.
     pub fn of(p: &JointProfile) -> Self {
         let n = p.len();
         let mut samples = Vec::with_capacity(n);

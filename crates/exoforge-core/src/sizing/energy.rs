@@ -25,6 +25,8 @@ pub struct CycleEnergy {
     pub regenerated_j: f64,
     /// Drawn from the battery, net of what is regenerated.
     pub drawn_j: f64,
+    /// Largest electrical power at the terminals P_e = P_m + P_cu over the samples (W; 0 if
+    /// the motor generates at every sample).
     pub peak_electrical_power_w: f64,
 }
 

@@ -20,6 +20,7 @@ pub type Choice = Option<Candidate>;
 pub struct Iteration {
     /// The actuators on the model for this pass (per joint; all `None` in iteration 0).
     pub carried: Vec<Choice>,
+    /// The demand per joint computed with `carried` on the model (the order `demand` returns).
     pub profiles: Vec<JointProfile>,
     /// Every combination evaluated and counted, per joint — kept for the iteration that verifies
     /// the design (`LoopOutcome::verified_in`) only; the others searched for their best alone.
@@ -28,6 +29,7 @@ pub struct Iteration {
     pub chosen: Vec<Choice>,
 }
 
+/// How the loop ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case", tag = "status")]
 pub enum LoopStatus {
@@ -35,14 +37,20 @@ pub enum LoopStatus {
     /// themselves on the model.
     Converged,
     /// The choice returned after `period` iterations.
-    Oscillating { period: usize },
+    Oscillating {
+        /// Length of the cycle: iterations from a choice to its return.
+        period: usize,
+    },
     /// `max_iterations` passes without a stable choice.
     MaxIterations,
 }
 
+/// The loop's result: every pass, how it ended, and the design it verifies.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LoopOutcome {
+    /// Every pass, iteration 0 (no actuators on the model) first.
     pub iterations: Vec<Iteration>,
+    /// How the loop ended.
     pub status: LoopStatus,
     /// The final design per joint.
     pub design: Vec<Choice>,

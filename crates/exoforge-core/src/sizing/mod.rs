@@ -52,15 +52,27 @@ use thiserror::Error;
 /// Bad sizing input: each names the field, the value and what is allowed.
 #[derive(Debug, Error, PartialEq)]
 pub enum SizingError {
+    /// A number outside its allowed range (or not finite).
     #[error("{what}: {field} = {value}; allowed: {allowed}")]
     OutOfRange {
+        /// The input it belongs to (`drive settings`, `joint 'knee'`).
         what: String,
+        /// The field's key as the input names it (`supply_voltage_V`).
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// The allowed range, in words with its unit (`(0, 1000] V`).
         allowed: &'static str,
     },
+    /// A joint's samples that cannot be used: fewer than two or of unequal lengths, times not
+    /// increasing, a value not finite, a period not exceeding the samples' span.
     #[error("{what}: {message}")]
-    Invalid { what: String, message: String },
+    Invalid {
+        /// The input it belongs to (`joint 'knee'`).
+        what: String,
+        /// What is wrong, with the offending values.
+        message: String,
+    },
 }
 
 pub(crate) fn check_range(

@@ -10,8 +10,11 @@ use serde::Serialize;
 /// Peak |T|, the population standard deviation of |T| over the samples, and their sum.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PeakPlusSd {
+    /// Peak |T| over the samples (N·m).
     pub peak_nm: f64,
+    /// Population standard deviation of |T| over the samples, √(Σ(|Tᵢ| − mean)²/n) (N·m).
     pub sd_nm: f64,
+    /// The paper's requirement, peak + SD (N·m).
     pub requirement_nm: f64,
 }
 

@@ -8,6 +8,7 @@ use serde::Serialize;
 /// duration, and the torque needed to hold a static posture.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointProfile {
+    /// The joint's name, as the model names it.
     pub joint: String,
     /// Sample times (s), increasing.
     pub time_s: Vec<f64>,
@@ -22,8 +23,9 @@ pub struct JointProfile {
     /// Actuator torque holding the static posture (N·m, assistance and safety factor applied),
     /// held indefinitely.
     pub hold_torque_nm: f64,
-    /// Assistance fraction and safety factor applied (for the record).
+    /// Assistance fraction applied, 0–1 (for the record).
     pub assistance_fraction: f64,
+    /// Safety factor applied, 1–10 (for the record).
     pub safety_factor: f64,
     /// The limb's own moment of inertia about the joint (kg·m², everything distal, limb
     /// straight), the yardstick of the reflected-inertia check; `None`: not limited.
@@ -149,10 +151,12 @@ impl JointProfile {
         self
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.time_s.len()
     }
 
+    /// No samples (never for a profile from [`JointProfile::new`], which needs two).
     pub fn is_empty(&self) -> bool {
         self.time_s.is_empty()
     }
@@ -171,21 +175,24 @@ impl JointProfile {
 /// Requirements at the joint (output side) over one cycle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Requirements {
+    /// Cycle duration Σ wᵢ (s).
     pub cycle_duration_s: f64,
+    /// max |τ| (N·m).
     pub peak_torque_nm: f64,
-    /// √(Σ wᵢ τᵢ² / Σ wᵢ), time-weighted.
+    /// √(Σ wᵢ τᵢ² / Σ wᵢ), time-weighted (N·m).
     pub rms_torque_nm: f64,
     /// Harmonic Drive's average load torque: (Σ |q̇ᵢ| wᵢ |τᵢ|³ / Σ |q̇ᵢ| wᵢ)^⅓ — a cube mean
-    /// weighted by the angle turned; time-weighted where the joint never moves.
+    /// weighted by the angle turned; time-weighted where the joint never moves (N·m).
     pub cube_mean_torque_nm: f64,
+    /// max |q̇| (rad/s).
     pub peak_speed_radps: f64,
-    /// Time-weighted mean |q̇|.
+    /// Time-weighted mean |q̇| (rad/s).
     pub mean_speed_radps: f64,
-    /// max |τ·q̇|.
+    /// max |τ·q̇| (W).
     pub peak_power_w: f64,
-    /// Time-weighted mean |τ·q̇|.
+    /// Time-weighted mean |τ·q̇| (W).
     pub mean_abs_power_w: f64,
-    /// Time-weighted mean τ·q̇ (net; > 0: the actuator delivers energy over the cycle).
+    /// Time-weighted mean τ·q̇ (W, net; > 0: the actuator delivers energy over the cycle).
     pub mean_power_w: f64,
     /// ∫ max(τ·q̇, 0) dt per cycle (J).
     pub positive_work_j: f64,
@@ -196,6 +203,7 @@ pub struct Requirements {
 }
 
 impl Requirements {
+    /// The requirements of `p`: one pass over its samples, each weighted by its duration wᵢ.
     pub fn of(p: &JointProfile) -> Self {
         let mut r = Requirements {
             hold_torque_nm: p.hold_torque_nm,

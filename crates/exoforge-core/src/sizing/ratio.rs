@@ -16,9 +16,12 @@ use std::cmp::Ordering;
 /// Range and resolution of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RatioStudyOptions {
+    /// Lowest ratio studied (default 1; taken as at least 10⁻³).
     pub min_ratio: f64,
+    /// Highest ratio studied (default 400; taken as at least `min_ratio`).
     pub max_ratio: f64,
-    /// Log-spaced grid points (band edges are then refined by bisection).
+    /// Log-spaced grid points (default 120, at least 2; band edges are then refined by
+    /// bisection).
     pub points: usize,
 }
 
@@ -35,18 +38,23 @@ impl Default for RatioStudyOptions {
 /// The study of one motor at one joint.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RatioStudy {
+    /// The motor's key ([`MotorSpec::key`]).
     pub motor: String,
     /// Lowest and highest ratio passing every motor check (`None`: none in the range); every
     /// ratio between them passes (each check passes on an interval of N).
     pub band: Option<(f64, f64)>,
-    /// The ratio minimising the RMS motor torque, within the range.
+    /// The ratio minimising the RMS motor torque, within the range: N* = (⟨c²⟩/⟨q̈²⟩)^¼ / √J
+    /// clamped to it (the top of the range without rotor inertia or acceleration).
     pub optimum_ratio: f64,
+    /// RMS motor torque at `optimum_ratio` (N·m).
     pub optimum_rms_torque_nm: f64,
     /// Every motor check passes at the optimum.
     pub optimum_passes: bool,
-    /// The motor check that fails just below the band (or at the top of the range when there is
-    /// no band), and just above it.
+    /// Name of the motor check ([`CheckId::name`]) that rejects just below the band, or at the
+    /// top of the range when there is no band (`None`: the band starts at the range's bottom).
     pub limiting_below: Option<&'static str>,
+    /// Name of the motor check that rejects just above the band (`None`: the band reaches the
+    /// range's top, or there is no band).
     pub limiting_above: Option<&'static str>,
 }
 

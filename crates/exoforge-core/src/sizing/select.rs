@@ -31,14 +31,19 @@ pub struct Candidate {
     pub motor: usize,
     /// Index into the gearboxes given; `None` for a motor with an integrated gear.
     pub gearbox: Option<usize>,
+    /// External gear ratio N (the gearbox's; 1 for a motor with an integrated gear).
     pub ratio: f64,
+    /// No check rejected it (`rejected_by == 0`).
     pub passed: bool,
+    /// Motor + gearbox + housing mass (kg); `None` if a part's mass is unknown.
     pub mass_kg: Option<f64>,
+    /// Motor + gearbox price; `None` if one is unknown or they are in different currencies.
     pub price: Option<f64>,
     /// Smallest margin of the checks that ran.
     pub min_margin: f64,
     /// Bit k set: check `CheckId::ALL[k]` rejected it (failed or lacked required data).
     pub rejected_by: u32,
+    /// RMS motor torque over the cycle, √(Σ wᵢ τ_m,i² / Σ wᵢ) (N·m).
     pub rms_motor_torque_nm: f64,
 }
 
@@ -70,7 +75,9 @@ impl Candidate {
 /// The selection at one joint.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointSelection {
+    /// The joint's name ([`JointProfile::joint`]).
     pub joint: String,
+    /// The requirements of the joint's demand the candidates were checked against.
     pub requirements: Requirements,
     /// Every combination evaluated.
     pub candidates: Vec<Candidate>,
@@ -78,10 +85,12 @@ pub struct JointSelection {
     pub ranked: Vec<usize>,
     /// How many candidates each check rejected, in [`CheckId::ALL`] order.
     pub rejected_counts: [usize; CHECK_COUNT],
+    /// The ranking `ranked` follows.
     pub rank_by: RankBy,
 }
 
 impl JointSelection {
+    /// The best passing candidate (first of `ranked`); `None` if none passes.
     pub fn best(&self) -> Option<&Candidate> {
         self.ranked.first().map(|&i| &self.candidates[i])
     }
@@ -89,6 +98,7 @@ impl JointSelection {
     pub fn top(&self, k: usize) -> impl Iterator<Item = &Candidate> {
         self.ranked.iter().take(k).map(|&i| &self.candidates[i])
     }
+    /// How many candidates pass every check.
     pub fn passed(&self) -> usize {
         self.ranked.len()
     }
@@ -259,6 +269,8 @@ fn mass_key(m: &MotorSpec, g: Option<&GearboxSpec>, s: &Settings) -> i64 {
 }
 
 impl SearchOrder {
+    /// The order for `motors` × `gearboxes` ranked by `rank_by`: the gearboxes sorted by mass
+    /// (by mass), every combination sorted by (price, mass) (by price), nothing (by margin).
     pub fn new(
         motors: &[MotorSpec],
         gearboxes: &[GearboxSpec],
