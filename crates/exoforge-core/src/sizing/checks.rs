@@ -36,6 +36,8 @@ use serde::{Deserialize, Serialize};
 pub const ALPHA_COPPER_PER_K: f64 = 0.0039;
 /// The temperature terminal resistances are given at (K).
 pub const T_25C_K: f64 = 298.15;
+/// 0 °C (K).
+const T_0C_K: f64 = 273.15;
 /// L50 / L10 of Harmonic Drive's rated lives.
 pub const L50_OVER_L10: f64 = 5.0;
 
@@ -220,10 +222,10 @@ impl Settings {
         )?;
         check_range(
             w,
-            "ambient_temperature",
-            s.ambient_temperature_k,
+            "ambient_temperature_degC",
+            s.ambient_temperature_k - T_0C_K,
             (173.15..=373.15).contains(&s.ambient_temperature_k),
-            "−100 to 100 °C",
+            "−100 to 100",
         )?;
         check_range(
             w,
@@ -526,8 +528,15 @@ fn upper(id: CheckId, value: f64, limit: f64) -> Check {
 /// Temperature ≤ limit; margin = share of the allowed rise over ambient left.
 fn temperature(id: CheckId, value: Option<f64>, limit: f64, ambient: f64) -> Check {
     match value {
+        // A limit at or below ambient leaves no rise: any loss fails it.
         Some(t) => Check {
-            margin: Some((limit - t) / (limit - ambient)),
+            margin: Some(if limit > ambient {
+                (limit - t) / (limit - ambient)
+            } else if t <= limit {
+                0.0
+            } else {
+                f64::NEG_INFINITY
+            }),
             ..upper(id, t, limit)
         },
         None => Check {
@@ -1555,6 +1564,32 @@ pub fn envelope_at(m: &MotorSpec, u: f64) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The ambient temperature is refused in the unit and under the key the design file uses.
+    #[test]
+    fn a_bad_ambient_temperature_is_named_in_degrees_celsius() {
+        let s = Settings {
+            ambient_temperature_k: 423.15,
+            ..Settings::default()
+        };
+        let e = s.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("ambient_temperature_degC") && e.contains("150") && !e.contains("423"),
+            "{e}"
+        );
+    }
+
+    /// A winding limit at or below ambient leaves no rise: a loss fails with margin −∞, not a
+    /// positive margin from (limit − T)/(limit − ambient) with both signs flipped.
+    #[test]
+    fn a_winding_limit_below_ambient_fails_with_no_margin() {
+        let c = temperature(CheckId::WindingTemperature, Some(320.0), 300.0, 310.0);
+        assert_eq!(c.status, CheckStatus::Fail);
+        assert_eq!(c.margin, Some(f64::NEG_INFINITY));
+        let c = temperature(CheckId::WindingTemperature, Some(340.0), 360.0, 300.0);
+        assert_eq!(c.status, CheckStatus::Pass);
+        assert!((c.margin.unwrap() - 20.0 / 60.0).abs() < 1e-15);
+    }
 
     /// The prepared demand's closed-form RMS and unrolled maxima equal the direct per-sample
     /// sums (τ_m = τ/(Nη) driving, τη/N back-driven, + J N q̈; ω_m = N q̇) on a demand with
