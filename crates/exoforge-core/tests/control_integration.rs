@@ -43,7 +43,7 @@ fn automatic_steps_agree_with_a_finer_reference() {
     let auto = ideal_sensors(0, 0);
     assert_eq!(
         auto.build(false).unwrap().simulator.integration_steps(),
-        (1, 2, 4)
+        (1, 4, 8)
     );
     let fine = ideal_sensors(1, 4);
     assert_eq!(

@@ -346,7 +346,7 @@ impl Actuator {
 
     /// ẋ at joint angle q, velocity q̇ and (delayed) command u. `seized` locks the motor side
     /// (a fault injected by the simulator).
-    #[inline]
+    #[inline(always)]
     pub fn derivative(
         &self,
         x: &ActuatorState,

@@ -327,6 +327,12 @@ impl StateReduction {
         Ok(())
     }
 
+    /// Solves M_r x = b in place with the factor of the last
+    /// [`StateReduction::forward_dynamics`] on `rw` (its M_r).
+    pub fn solve_mass(&self, rw: &ReducedWorkspace, b: &mut [f64]) {
+        cholesky_substitute(&rw.mass_r, self.reduced_dof(), b);
+    }
+
     /// G_r(q_r) = Tᵀ G(T q_r + q₀) into `g_r`.
     pub fn gravity(&self, model: &Model, rw: &mut ReducedWorkspace, q_r: &[f64], g_r: &mut [f64]) {
         self.expand(q_r, &mut rw.q);

@@ -20,19 +20,26 @@
 //!
 //! ## Plant integration (multi-rate)
 //!
-//! The multibody part (slow: the joint-side spring modes of the LIMPACT are 5–10 Hz) is
-//! advanced by classical RK4 with step H: two controller samples when the stiffest joint-side
-//! mode ω = √(k/M_ii) allows ω·2T_c ≤ 0.3 ([`MULTIBODY_STEP_LIMIT`]), else T_c/n_mb. The actuators (fast: valve 300 Hz,
-//! motor-side spring mode ≈ 300 Hz) are advanced by RK4 with n_sub sub-steps per H, chosen so
-//! that |λ|max h ≤ 1 ([`ACTUATOR_STEP_LIMIT`], [`Actuator::fastest_mode_rad_per_s`]). Over one
-//! multibody step the actuators see the joint moving along q(s) = q_n + q̇_n s + ½ q̈_n s²
-//! (q̈_n from the first RK4 stage); their states at H/2 and H supply the spring torques of RK4
-//! stages 2–4, each evaluated with that stage's own joint angle and velocity. When H spans two
-//! samples, the sample in the middle reads the joint from that quadratic path (its error,
-//! q⃛T_c³/6, is below 10⁻⁶ rad for the bundled example's cycloids, far under the encoder's
-//! 7.9·10⁻⁵ rad)
-//! and its command drives the second half of the actuator sub-steps. The dead time is resolved
-//! to a fraction of the actuator sub-step (the input averaged over the sub-step).
+//! The multibody part (slow: the limb's motion; the joint-side spring modes √(k/M_ii) of the
+//! LIMPACT are 5–20 Hz) takes steps H of up to four controller samples, the largest span with
+//! ω·H ≤ 0.5 ([`MULTIBODY_STEP_LIMIT`], [`MULTIBODY_SPANS`]), else T_c/n_mb. The actuators
+//! (fast: valve 300 Hz, motor-side spring mode ≈ 300 Hz) take n_sub RK4 sub-steps h per H with
+//! |λ|max h ≤ 1 ([`ACTUATOR_STEP_LIMIT`], [`Actuator::fastest_mode_rad_per_s`]).
+//!
+//! 1. At the step's start: q̈_n (forward dynamics with the actuators' torques τ_n), M_r⁻¹(q_n)
+//!    and the base path q_b(s) = q_n + q̇_n s + ½q̈_n s² + ⅙ j s³, j the rate of the slow
+//!    acceleration q̈ − M_r⁻¹τ over the last step.
+//! 2. Sub-steps: RK4 on the actuator states together with the joints' deviation e from the
+//!    base path, ë = M_r⁻¹(q_n)(τ(x, q_b + e, q̇_b + ė) − τ_n) (the actuators' and the passive
+//!    damping's torque change): the joints answer the springs at the sub-step rate. The path
+//!    p = q_b + e is what the sensors of the samples inside the step read.
+//! 3. RK4 with step H on the residual r = q − p, r̈ = q̈(p + r, ṗ + ṙ) − p̈ (r(0) = ṙ(0) = 0;
+//!    stage 1's r̈ is 0; stages 2–4 use the actuator states at H/2 and H), then q = p + r.
+//!    r is small and smooth, so the fast spring torques are not sampled by the long step;
+//!    without actuators this is RK4 on a smoothly transformed problem (fourth order).
+//!
+//! The dead time is resolved to a fraction of the actuator sub-step (the input averaged over
+//! the sub-step).
 
 use super::actuator::{quantise, Actuator, ActuatorState, Drive};
 use super::filters::FilteredDerivative;
@@ -338,17 +345,56 @@ impl CommandDelay {
     }
 }
 
+/// Buffers of one multibody step (allocated once).
 #[derive(Clone, Debug)]
 struct Rk4Buffers {
     q0: Vec<f64>,
     qd0: Vec<f64>,
     tau: Vec<f64>,
+    /// q̈_n (stage 1), then r̈ of stages 2–4.
     a: [Vec<f64>; 4],
-    v: [Vec<f64>; 4],
     q: Vec<f64>,
     qd: Vec<f64>,
+    /// M_r⁻¹(q_n), row-major m×m.
+    minv: Vec<f64>,
+    /// The actuators' torques on their joints at the step's start.
+    tau0: Vec<f64>,
+    /// The slow acceleration q̈_n − M_r⁻¹τ_n of the last step start (the base path's jerk is its
+    /// rate), and whether it is set.
+    a_slow: Vec<f64>,
+    slow_valid: bool,
+    jerk: Vec<f64>,
+    /// The joints' deviation from the base path, e and ė.
+    e: Vec<f64>,
+    ed: Vec<f64>,
+    /// Sub-step stage buffers: delayed commands, actuator and e, ė slopes, stage e, ė, Δτ.
+    u: Vec<f64>,
+    base: Vec<[(f64, f64); 3]>,
+    kx: [Vec<ActuatorState>; 4],
+    ke: [Vec<f64>; 4],
+    ked: [Vec<f64>; 4],
+    sub_e: Vec<f64>,
+    sub_ed: Vec<f64>,
+    dtau: Vec<f64>,
+    /// Actuator states and the path [p, ṗ, p̈] at h/2 and h.
     mid: Vec<ActuatorState>,
     end: Vec<ActuatorState>,
+    path_mid: [Vec<f64>; 3],
+    path_end: [Vec<f64>; 3],
+}
+
+impl Rk4Buffers {
+    /// The base path of coordinate c at s: q_n + q̇_n s + ½q̈_n s² + ⅙ j s³ and its first two
+    /// derivatives.
+    #[inline]
+    fn base_path(&self, c: usize, s: f64) -> (f64, f64, f64) {
+        let (a, j) = (self.a[0][c], self.jerk[c]);
+        (
+            self.q0[c] + s * (self.qd0[c] + s * (0.5 * a + s * j / 6.0)),
+            self.qd0[c] + s * (a + 0.5 * s * j),
+            a + s * j,
+        )
+    }
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014) and Box–Muller: reproducible sensor noise without a
@@ -373,13 +419,15 @@ impl SplitMix64 {
     }
 }
 
-/// Largest ω·H of the multibody RK4 step, ω = √(k/M_ii) the stiffest joint-side mode. The
-/// bound is set by the coupling to the actuators, which see the joint along a quadratic path
-/// over the step (error q⃛s³/6), not by RK4 itself: on the bundled example (ideal sensors) a
-/// 4 ms step (ω·H = 0.46) moved Table V's tracking errors by up to 3 mrad against a 0.25 ms
-/// reference, the 2 ms step (0.23) by 0.15 mrad at equal actuator sub-steps
-/// (`tests/control_integration.rs` checks the automatic steps against finer ones).
-pub const MULTIBODY_STEP_LIMIT: f64 = 0.3;
+/// Largest ω·H of the multibody step, ω = √(k/M_ii) the stiffest joint-side mode (with the
+/// joints' fast response integrated in the actuator sub-steps, RK4 sees that mode only in the
+/// residual r = q − p). Measured on the bundled example (ideal sensors, against H = 1 ms,
+/// h = 0.25 ms): ω·H = 0.93 (8 ms) moves Table V's tracking errors by ≤ 0.35 mrad and the
+/// coupling errors by ≤ 4.7 mrad, at equal actuator sub-steps h = 0.25 ms by ≤ 0.11 and
+/// 5.3 mrad (`tests/control_integration.rs`).
+pub const MULTIBODY_STEP_LIMIT: f64 = 0.5;
+/// Controller samples one multibody step may span, longest first.
+pub const MULTIBODY_SPANS: [usize; 3] = [4, 2, 1];
 /// Most multibody steps per controller sample (a stiffer joint-side mode is refused).
 pub const MAX_MULTIBODY_STEPS: usize = 1000;
 /// Most actuator sub-steps per multibody step (a stiffer actuator is refused).
@@ -503,11 +551,11 @@ impl Simulator {
                 fastest_joint = fastest_joint.max(electric.friction_slope() / mii);
             }
         }
-        // One multibody step over two controller samples when the joint-side modes allow it
-        // (ω·H ≤ MULTIBODY_STEP_LIMIT), else n_mb steps per sample.
+        // One multibody step over up to four controller samples when the joint-side modes allow
+        // it (ω·H ≤ MULTIBODY_STEP_LIMIT), else n_mb steps per sample.
         let (n_mb, span) = if multibody_steps > 0 {
             (multibody_steps, 1)
-        } else if let Some(span) = [2, 1]
+        } else if let Some(span) = MULTIBODY_SPANS
             .into_iter()
             .find(|&s| fastest_joint * s as f64 * period_s <= MULTIBODY_STEP_LIMIT)
         {
@@ -552,7 +600,8 @@ impl Simulator {
             actuator_substeps_for(fastest_actuator, h_mb, fastest_name)?
         };
         // Even (the stage-2/3 state at H/2) and a whole number per spanned sample.
-        n_sub = n_sub.div_ceil(2) * 2;
+        let multiple = span.max(2);
+        n_sub = n_sub.div_ceil(multiple) * multiple;
         let h_sub = h_mb / n_sub as f64;
         let delay_substeps = joints
             .iter()
@@ -660,11 +709,27 @@ impl Simulator {
                 qd0: vec![0.0; m],
                 tau: vec![0.0; m],
                 a: std::array::from_fn(|_| vec![0.0; m]),
-                v: std::array::from_fn(|_| vec![0.0; m]),
                 q: vec![0.0; m],
                 qd: vec![0.0; m],
+                minv: vec![0.0; m * m],
+                tau0: zeros(),
+                a_slow: vec![0.0; m],
+                slow_valid: false,
+                jerk: vec![0.0; m],
+                e: vec![0.0; m],
+                ed: vec![0.0; m],
+                u: zeros(),
+                base: vec![[(0.0, 0.0); 3]; na],
+                kx: std::array::from_fn(|_| vec![[0.0; 5]; na]),
+                ke: std::array::from_fn(|_| vec![0.0; m]),
+                ked: std::array::from_fn(|_| vec![0.0; m]),
+                sub_e: vec![0.0; m],
+                sub_ed: vec![0.0; m],
+                dtau: vec![0.0; m],
                 mid: vec![[0.0; 5]; na],
                 end: vec![[0.0; 5]; na],
+                path_mid: std::array::from_fn(|_| vec![0.0; m]),
+                path_end: std::array::from_fn(|_| vec![0.0; m]),
             },
             rng: SplitMix64(self.noise_seed),
         };
@@ -695,6 +760,7 @@ impl Simulator {
         st.stalled = false;
         st.frozen = false;
         st.phase = 0;
+        st.rk.slow_valid = false;
         st.last_heartbeat_s = 0.0;
         st.q.copy_from_slice(q0);
         st.qd.fill(0.0);
@@ -942,14 +1008,13 @@ impl Simulator {
 
     /// Advances the plant by one controller sample: a whole multibody step (span 1), or the
     /// k-th of the `span` samples one step covers (before the last, the state holds the
-    /// prediction q_n + q̇_n s + ½q̈_n s², q̇_n + q̈_n s at s = (k + 1)T_c, which the next
-    /// sample's sensors read).
+    /// joints' path p at s = (k + 1)T_c, which the next sample's sensors read).
     fn plant_advance(&self, st: &mut SimState) -> Result<(), crate::dynamics::DynamicsError> {
         let h = self.multibody_step_s();
         let k = st.phase as usize;
         let per_sample = self.n_sub / self.span;
         if k == 0 {
-            self.stage_one(st)?;
+            self.stage_one(st, h)?;
         }
         self.integrate_actuators(st, h, k * per_sample, (k + 1) * per_sample);
         if k + 1 == self.span {
@@ -959,15 +1024,17 @@ impl Simulator {
         let t = (k + 1) as f64 * self.period_s;
         let rk = &st.rk;
         for c in 0..st.q.len() {
-            st.q[c] = rk.q0[c] + t * rk.qd0[c] + 0.5 * t * t * rk.a[0][c];
-            st.qd[c] = rk.qd0[c] + t * rk.a[0][c];
+            let (p, pd, _) = rk.base_path(c, t);
+            st.q[c] = p + rk.e[c];
+            st.qd[c] = pd + rk.ed[c];
         }
         st.phase += 1;
         Ok(())
     }
 
-    /// RK4 stage 1 at the start of a multibody step: q̈_n with the actuator states at t_n.
-    fn stage_one(&self, st: &mut SimState) -> Result<(), crate::dynamics::DynamicsError> {
+    /// The start of a multibody step: q̈_n with the actuator states at t_n (RK4 stage 1),
+    /// M_r⁻¹(q_n), the actuators' torques τ_n and the path's jerk.
+    fn stage_one(&self, st: &mut SimState, h: f64) -> Result<(), crate::dynamics::DynamicsError> {
         let SimState {
             q,
             qd,
@@ -977,17 +1044,58 @@ impl Simulator {
             support,
             ..
         } = st;
+        let m = q.len();
         rk.q0.copy_from_slice(q);
         rk.qd0.copy_from_slice(qd);
         self.stage_torques(act, q, qd, support, &mut rk.tau);
         self.reduction
             .forward_dynamics(&self.model, rw, q, qd, &rk.tau, &mut rk.a[0])?;
-        rk.v[0].copy_from_slice(qd);
+        for k in 0..m {
+            rk.dtau.fill(0.0);
+            rk.dtau[k] = 1.0;
+            self.reduction.solve_mass(rw, &mut rk.dtau);
+            for i in 0..m {
+                rk.minv[i * m + k] = rk.dtau[i];
+            }
+        }
+        rk.dtau.fill(0.0);
+        for (j, joint) in self.joints.iter().enumerate() {
+            let c = joint.coordinate;
+            rk.tau0[j] = joint.actuator.joint_torque(&act[j], q[c], qd[c]);
+            rk.dtau[c] += rk.tau0[j];
+        }
+        // The slow acceleration (all but the actuators' share) and its rate from the last step.
+        let Rk4Buffers {
+            minv,
+            dtau,
+            a,
+            a_slow,
+            jerk,
+            slow_valid,
+            ..
+        } = rk;
+        for i in 0..m {
+            let actuators: f64 = (0..m).map(|k| minv[i * m + k] * dtau[k]).sum();
+            let slow = a[0][i] - actuators;
+            jerk[i] = if *slow_valid {
+                (slow - a_slow[i]) / h
+            } else {
+                0.0
+            };
+            a_slow[i] = slow;
+        }
+        *slow_valid = true;
+        rk.e.fill(0.0);
+        rk.ed.fill(0.0);
+        rk.dtau.fill(0.0);
         Ok(())
     }
 
-    /// Actuator sub-steps `from..to` of a multibody step of length `h`, the joints following
-    /// the quadratic path from the step's start; records the states at h/2 and h.
+    /// Actuator sub-steps `from..to` of a multibody step of length `h`, by RK4 on the
+    /// actuator states together with the joints' deviation e from the base path,
+    /// ë = M_r⁻¹(q_n)·Δτ, Δτ the change of the actuators' and the passive damping's torques
+    /// since the step's start. Records the states and the path p = base + e (p, ṗ, p̈) at
+    /// h/2 and h.
     fn integrate_actuators(&self, st: &mut SimState, h: f64, from: usize, to: usize) {
         let SimState {
             act,
@@ -997,27 +1105,131 @@ impl Simulator {
             rk,
             ..
         } = st;
+        let m = rk.e.len();
         let hs = h / self.n_sub as f64;
-        // Sub-step outer, joint inner: the joints' independent RK4 chains interleave.
         for s in from..to {
+            let s0 = s as f64 * hs;
+            let s1 = s0 + hs;
             for (j, joint) in self.joints.iter().enumerate() {
+                rk.u[j] = command_delay[j].push(command[j]);
                 let c = joint.coordinate;
-                let path = (rk.q0[c], rk.qd0[c], rk.a[0][c]);
-                let u = command_delay[j].push(command[j]);
-                joint
-                    .actuator
-                    .rk4_step(&mut act[j], u, path, s as f64 * hs, hs, seized[j]);
+                rk.base[j] = [s0, s0 + 0.5 * hs, s1].map(|t| {
+                    let (q, qd, _) = rk.base_path(c, t);
+                    (q, qd)
+                });
             }
-            if 2 * (s + 1) == self.n_sub {
-                rk.mid.copy_from_slice(act);
+            let Rk4Buffers {
+                e,
+                ed,
+                minv,
+                tau0,
+                u,
+                base,
+                kx,
+                ke,
+                ked,
+                sub_e,
+                sub_ed,
+                dtau,
+                ..
+            } = &mut *rk;
+            for stage in 0..4usize {
+                let (f, at) = match stage {
+                    0 => (0.0, 0),
+                    1 | 2 => (0.5 * hs, 1),
+                    _ => (hs, 2),
+                };
+                let prev = stage.saturating_sub(1);
+                for k in 0..m {
+                    sub_e[k] = e[k] + f * ke[prev][k];
+                    sub_ed[k] = ed[k] + f * ked[prev][k];
+                    dtau[k] = -self.passive_damping[k] * sub_ed[k];
+                }
+                let (done, todo) = kx.split_at_mut(stage);
+                let kout = &mut todo[0];
+                for (j, joint) in self.joints.iter().enumerate() {
+                    let c = joint.coordinate;
+                    let mut y = act[j];
+                    if let Some(kprev) = done.last() {
+                        for (yi, ki) in y.iter_mut().zip(&kprev[j]) {
+                            *yi += f * ki;
+                        }
+                    }
+                    let (qb, qdb) = base[j][at];
+                    let (qj, qdj) = (qb + sub_e[c], qdb + sub_ed[c]);
+                    let actuator = &joint.actuator;
+                    dtau[c] += actuator.joint_torque(&y, qj, qdj) - tau0[j];
+                    kout[j] = actuator.derivative(&y, u[j], qj, qdj, seized[j]);
+                }
+                for (i, row) in minv.chunks_exact(m).enumerate() {
+                    ked[stage][i] = row.iter().zip(dtau.iter()).map(|(a, b)| a * b).sum();
+                    ke[stage][i] = sub_ed[i];
+                }
             }
-        }
-        if to == self.n_sub {
-            rk.end.copy_from_slice(act);
+            for (j, joint) in self.joints.iter().enumerate() {
+                let x = &mut act[j];
+                for (i, xi) in x.iter_mut().enumerate() {
+                    *xi +=
+                        hs / 6.0 * (kx[0][j][i] + 2.0 * (kx[1][j][i] + kx[2][j][i]) + kx[3][j][i]);
+                }
+                if seized[j] {
+                    x[4] = 0.0;
+                }
+                joint.actuator.project(x);
+            }
+            for k in 0..m {
+                e[k] += hs / 6.0 * (ke[0][k] + 2.0 * (ke[1][k] + ke[2][k]) + ke[3][k]);
+                ed[k] += hs / 6.0 * (ked[0][k] + 2.0 * (ked[1][k] + ked[2][k]) + ked[3][k]);
+            }
+            let end = s + 1 == self.n_sub;
+            if end || 2 * (s + 1) == self.n_sub {
+                self.record_path(act, rk, s1, end);
+            }
         }
     }
 
-    /// RK4 stages 2–4 and the update of q, q̇.
+    /// Stores the actuator states and the path p, ṗ, p̈ at time `t` of the step (h/2, or h if
+    /// `end`).
+    fn record_path(&self, act: &[ActuatorState], rk: &mut Rk4Buffers, t: f64, end: bool) {
+        let m = rk.e.len();
+        if end {
+            rk.end.copy_from_slice(act);
+        } else {
+            rk.mid.copy_from_slice(act);
+        }
+        for k in 0..m {
+            let (p, pd, pdd) = rk.base_path(k, t);
+            let values = [p + rk.e[k], pd + rk.ed[k], pdd];
+            let path = if end {
+                &mut rk.path_end
+            } else {
+                &mut rk.path_mid
+            };
+            for (row, v) in path.iter_mut().zip(values) {
+                row[k] = v;
+            }
+            rk.dtau[k] = -self.passive_damping[k] * rk.ed[k];
+        }
+        let path = if end {
+            &mut rk.path_end
+        } else {
+            &mut rk.path_mid
+        };
+        for (j, joint) in self.joints.iter().enumerate() {
+            let c = joint.coordinate;
+            rk.dtau[c] += joint.actuator.joint_torque(&act[j], path[0][c], path[1][c]) - rk.tau0[j];
+        }
+        for (i, row) in rk.minv.chunks_exact(m).enumerate() {
+            path[2][i] += row
+                .iter()
+                .zip(rk.dtau.iter())
+                .map(|(a, b)| a * b)
+                .sum::<f64>();
+        }
+    }
+
+    /// RK4 stages 2–4 on the residual r = q − p (r̈ = q̈(p + r) − p̈, r(0) = ṙ(0) = 0; stage 1's
+    /// r̈ is 0 since p̈(0) = q̈_n) and q, q̇ = p + r, ṗ + ṙ at the step's end.
     fn finish_step(&self, st: &mut SimState, h: f64) -> Result<(), crate::dynamics::DynamicsError> {
         let m = st.q.len();
         let SimState {
@@ -1029,12 +1241,21 @@ impl Simulator {
             ..
         } = st;
         for stage in 1..4 {
-            let f = if stage == 3 { h } else { 0.5 * h };
-            for k in 0..m {
-                rk.q[k] = rk.q0[k] + f * rk.v[stage - 1][k];
-                rk.qd[k] = rk.qd0[k] + f * rk.a[stage - 1][k];
+            let (path, states) = if stage == 3 {
+                (&rk.path_end, &rk.end)
+            } else {
+                (&rk.path_mid, &rk.mid)
+            };
+            for (k, (q, qd)) in rk.q.iter_mut().zip(rk.qd.iter_mut()).enumerate() {
+                // r, ṙ of the stage: (0, 0), (0, h/2 r̈₂), (h²/2 r̈₂, h r̈₃).
+                let (r, rd) = match stage {
+                    1 => (0.0, 0.0),
+                    2 => (0.0, 0.5 * h * rk.a[1][k]),
+                    _ => (0.5 * h * h * rk.a[1][k], h * rk.a[2][k]),
+                };
+                *q = path[0][k] + r;
+                *qd = path[1][k] + rd;
             }
-            let states = if stage == 3 { &rk.end } else { &rk.mid };
             self.stage_torques(states, &rk.q, &rk.qd, support, &mut rk.tau);
             let (_, rest) = rk.a.split_at_mut(stage);
             self.reduction.forward_dynamics(
@@ -1045,13 +1266,14 @@ impl Simulator {
                 &rk.tau,
                 &mut rest[0],
             )?;
-            rk.v[stage].copy_from_slice(&rk.qd);
+            for k in 0..m {
+                rest[0][k] -= path[2][k];
+            }
         }
         for k in 0..m {
-            q[k] = rk.q0[k]
-                + h / 6.0 * (rk.v[0][k] + 2.0 * rk.v[1][k] + 2.0 * rk.v[2][k] + rk.v[3][k]);
-            qd[k] = rk.qd0[k]
-                + h / 6.0 * (rk.a[0][k] + 2.0 * rk.a[1][k] + 2.0 * rk.a[2][k] + rk.a[3][k]);
+            q[k] = rk.path_end[0][k] + h * h / 6.0 * (rk.a[1][k] + rk.a[2][k]);
+            qd[k] =
+                rk.path_end[1][k] + h / 6.0 * (2.0 * rk.a[1][k] + 2.0 * rk.a[2][k] + rk.a[3][k]);
         }
         Ok(())
     }
