@@ -288,6 +288,35 @@ impl StateReduction {
         tau_r: &[f64],
         qdd_r: &mut [f64],
     ) -> Result<(), DynamicsError> {
+        self.forward_dynamics_impl(model, rw, q_r, qd_r, tau_r, qdd_r, true)
+    }
+
+    /// [`StateReduction::forward_dynamics`] at the q_r of the last call on `rw` (another q̇_r
+    /// or τ_r): the RNEA's bias and the substitution with the factor of M_r(q_r) kept from
+    /// that call (no CRBA, no factorisation).
+    pub fn forward_dynamics_at_last_q(
+        &self,
+        model: &Model,
+        rw: &mut ReducedWorkspace,
+        q_r: &[f64],
+        qd_r: &[f64],
+        tau_r: &[f64],
+        qdd_r: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        self.forward_dynamics_impl(model, rw, q_r, qd_r, tau_r, qdd_r, false)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn forward_dynamics_impl(
+        &self,
+        model: &Model,
+        rw: &mut ReducedWorkspace,
+        q_r: &[f64],
+        qd_r: &[f64],
+        tau_r: &[f64],
+        qdd_r: &mut [f64],
+        factor_mass: bool,
+    ) -> Result<(), DynamicsError> {
         let m = self.reduced_dof();
         self.expand(q_r, &mut rw.q);
         self.expand_velocity(qd_r, &mut rw.qd);
@@ -306,23 +335,27 @@ impl StateReduction {
         let bias = nonlinear_effects(model, &mut rw.ws, &rw.q, &rw.qd);
         rw.tau.copy_from_slice(bias);
         self.project(&rw.tau, &mut rw.bias_r);
-        let h = if model.is_planar() {
-            crba(model, &mut rw.ws, &rw.q)
-        } else {
-            crba_on_transforms(model, &mut rw.ws)
-        };
-        let h = h.as_slice();
-        rw.mass_r.fill(0.0);
-        for &(rs, ij, ab) in &self.mass_terms {
-            rw.mass_r[rs] += ab * h[ij];
-        }
         for (k, out) in qdd_r.iter_mut().enumerate() {
             *out = tau_r[k] - rw.bias_r[k];
         }
-        cholesky_factor(&mut rw.mass_r, m).map_err(|pivot| DynamicsError::SingularMassMatrix {
-            joint: self.names[pivot.0].clone(),
-            pivot: pivot.1,
-        })?;
+        if factor_mass {
+            let h = if model.is_planar() {
+                crba(model, &mut rw.ws, &rw.q)
+            } else {
+                crba_on_transforms(model, &mut rw.ws)
+            };
+            let h = h.as_slice();
+            rw.mass_r.fill(0.0);
+            for &(rs, ij, ab) in &self.mass_terms {
+                rw.mass_r[rs] += ab * h[ij];
+            }
+            cholesky_factor(&mut rw.mass_r, m).map_err(|pivot| {
+                DynamicsError::SingularMassMatrix {
+                    joint: self.names[pivot.0].clone(),
+                    pivot: pivot.1,
+                }
+            })?;
+        }
         cholesky_substitute(&rw.mass_r, m, qdd_r);
         Ok(())
     }

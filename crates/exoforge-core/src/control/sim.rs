@@ -1258,7 +1258,14 @@ impl Simulator {
             }
             self.stage_torques(states, &rk.q, &rk.qd, support, &mut rk.tau);
             let (_, rest) = rk.a.split_at_mut(stage);
-            self.reduction.forward_dynamics(
+            // Stage 3 is at stage 2's angles (r = 0 in both): M_r and its factor are kept.
+            let dynamics = if stage == 2 {
+                StateReduction::forward_dynamics_at_last_q
+            } else {
+                StateReduction::forward_dynamics
+            };
+            dynamics(
+                &self.reduction,
                 &self.model,
                 rw,
                 &rk.q,
