@@ -5,7 +5,7 @@
 //! model without the parallelogram (T = I). Target (issue 15): ≤ 10 ms, 1000× real time.
 //! `reference_core_forward_dynamics_20000` times code the control module does not touch (20 000
 //! calls of the core's `forward_dynamics` on the example's six-joint tree, as many as the
-//! 2 ms multibody RK4 steps of a 10 s run make): the ratio of a simulation to it compares
+//! 2 ms multibody RK4 steps of a 10 s run made before the 4 ms step): the ratio of a simulation to it compares
 //! runs made under different machine loads.
 
 use criterion::{criterion_group, criterion_main, Criterion};

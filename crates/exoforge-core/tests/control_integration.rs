@@ -1,9 +1,9 @@
 //! Convergence of the multi-rate integration on the bundled upper-limb example, slow
-//! experiment: its automatic steps (one 2 ms multibody RK4 step per two controller samples,
-//! 0.5 ms actuator sub-steps) against a reference with half the multibody step (1 ms, one per
-//! sample) and half the actuator sub-step (0.25 ms), which is itself converged (against
-//! 0.25 ms / 0.125 ms when this test was written: tracking errors within 0.03 mrad, coupling
-//! errors within 1.3 mrad).
+//! experiment: its automatic steps (one 4 ms multibody step per four controller samples,
+//! 0.5 ms actuator sub-steps) against a reference with a quarter of the multibody step (1 ms,
+//! one per sample) and half the actuator sub-step (0.25 ms), which is itself converged
+//! (against 0.25 ms / 0.125 ms: tracking errors within 0.01 mrad, coupling errors within
+//! 0.4 mrad).
 //!
 //! The sensors are ideal here: with the 80 000-count encoders every perturbation of the
 //! trajectory, even rounding, can flip an encoder count, and the metrics of two runs differ by
@@ -76,10 +76,11 @@ fn automatic_steps_agree_with_a_finer_reference() {
         1e3 * tracking,
         1e3 * coupling
     );
-    // Measured when written: 0.35 mrad (the elbow, 53.09 vs 52.74), 0.07 %-points, 7.95 mrad
-    // (the elbow's ringing after the flexion move, 100.6 vs 92.7 mrad; ≤ 1.6 mrad elsewhere).
-    // Most of it is the 0.5 ms actuator sub-step (|λ|h ≈ 1): at 0.25 ms with the 2 ms step
-    // the elbow's tracking error is 52.85 mrad.
+    // Measured: 0.16 mrad (the elbow, 52.87 vs 52.71), 0.04 %-points, 6.4 mrad (the elbow's
+    // ringing after the flexion move, 87.2 vs 93.6 mrad; ≤ 0.9 mrad elsewhere). Almost all of
+    // it is the 0.5 ms actuator sub-step (|λ|h ≈ 1): with the 4 ms step and 0.25 ms sub-steps
+    // the elbow's tracking error is 52.69 mrad and its coupling 94.6 mrad. (The previous
+    // scheme, 2 ms RK4 steps with the actuators on a quadratic path: 0.35 mrad, 0.07, 7.95.)
     assert!(
         tracking < 0.6e-3,
         "tracking error differs by {tracking:e} rad"

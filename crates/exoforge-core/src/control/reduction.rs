@@ -320,17 +320,22 @@ impl StateReduction {
         let m = self.reduced_dof();
         self.expand(q_r, &mut rw.q);
         self.expand_velocity(qd_r, &mut rw.qd);
-        if let Some(index) =
-            rw.q.iter()
-                .chain(&rw.qd)
-                .chain(tau_r)
-                .position(|v| !v.is_finite())
-        {
-            return Err(DynamicsError::NonFinite {
-                what: "reduced state or torque",
-                index: index % self.n,
-                value: f64::NAN,
-            });
+        // The sum is finite if every term is (and can overflow only from huge finite terms):
+        // the terms are searched only when it is not.
+        let sum: f64 = rw.q.iter().chain(&rw.qd).chain(tau_r).sum();
+        if !sum.is_finite() {
+            if let Some(index) =
+                rw.q.iter()
+                    .chain(&rw.qd)
+                    .chain(tau_r)
+                    .position(|v| !v.is_finite())
+            {
+                return Err(DynamicsError::NonFinite {
+                    what: "reduced state or torque",
+                    index: index % self.n,
+                    value: f64::NAN,
+                });
+            }
         }
         let bias = nonlinear_effects(model, &mut rw.ws, &rw.q, &rw.qd);
         rw.tau.copy_from_slice(bias);

@@ -419,12 +419,13 @@ impl SplitMix64 {
     }
 }
 
-/// Largest ω·H of the multibody step, ω = √(k/M_ii) the stiffest joint-side mode (with the
-/// joints' fast response integrated in the actuator sub-steps, RK4 sees that mode only in the
-/// residual r = q − p). Measured on the bundled example (ideal sensors, against H = 1 ms,
-/// h = 0.25 ms): ω·H = 0.93 (8 ms) moves Table V's tracking errors by ≤ 0.35 mrad and the
-/// coupling errors by ≤ 4.7 mrad, at equal actuator sub-steps h = 0.25 ms by ≤ 0.11 and
-/// 5.3 mrad (`tests/control_integration.rs`).
+/// Largest ω·H of the multibody step, ω = √(k/M_ii) the stiffest joint-side mode (the joints'
+/// fast response is integrated in the actuator sub-steps; RK4 sees that mode only in the
+/// residual r = q − p). Measured on the bundled example (ω·H = 0.46 at 4 ms; ideal sensors,
+/// against H = 1 ms, h = 0.25 ms): Table V's tracking errors move by ≤ 0.16 mrad and the
+/// coupling errors by ≤ 6.4 mrad, almost all of it the 0.5 ms actuator sub-step
+/// (`tests/control_integration.rs`); 8 ms (0.93) moves the coupling by 5.7 mrad at equal
+/// sub-steps and the unactuated model's energy by 2.6·10⁻⁴ in 2 s.
 pub const MULTIBODY_STEP_LIMIT: f64 = 0.5;
 /// Controller samples one multibody step may span, longest first.
 pub const MULTIBODY_SPANS: [usize; 3] = [4, 2, 1];
