@@ -24,30 +24,49 @@ use crate::workspace::Workspace;
 /// One dependent joint: q_dep = Σ coefficient·q_indep + offset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DependentJoint {
+    /// The dependent joint's name.
     pub joint: String,
     /// (independent joint name, coefficient).
     pub terms: Vec<(String, f64)>,
+    /// The constant offset q₀ of the relation (rad).
     pub offset_rad: f64,
 }
 
+/// A [`DependentJoint`] list that does not make a valid reduction.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ReductionError {
     #[error("dependent joint '{name}': unknown joint; the model has: {allowed}")]
-    UnknownJoint { name: String, allowed: String },
-    #[error("dependent joint '{dependent}': term joint '{name}' is not an independent joint of the model; independent joints: {allowed}")]
-    NotIndependent {
-        dependent: String,
+    /// The dependent joint is not in the model.
+    UnknownJoint {
+        /// The name given.
         name: String,
+        /// The model's joints.
         allowed: String,
     },
+    /// A term names a joint that is not independent.
+    #[error("dependent joint '{dependent}': term joint '{name}' is not an independent joint of the model; independent joints: {allowed}")]
+    NotIndependent {
+        /// The dependent joint.
+        dependent: String,
+        /// The term's joint.
+        name: String,
+        /// The independent joints.
+        allowed: String,
+    },
+    /// The same joint appears twice as dependent.
     #[error("joint '{0}' is declared dependent twice")]
     Duplicate(String),
+    /// A coefficient or offset is not finite.
     #[error("dependent joint '{name}': {field} = {value}; allowed: a finite number")]
     NonFinite {
+        /// The dependent joint.
         name: String,
+        /// `coefficient` or `offset_rad`.
         field: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// No joint is left independent.
     #[error("every joint is dependent: at least one independent joint is needed")]
     NoIndependent,
 }
@@ -85,6 +104,8 @@ impl StateReduction {
         .with_mass_terms()
     }
 
+    /// The reduction of `model` with the `dependent` joints' linear relations (eq. 2); every other
+    /// joint is independent, in model order.
     pub fn new(model: &Model, dependent: &[DependentJoint]) -> Result<Self, ReductionError> {
         if dependent.is_empty() {
             return Ok(Self::identity(model));
@@ -188,6 +209,7 @@ impl StateReduction {
         self.independent.len()
     }
 
+    /// Whether T = I (no dependent joint).
     pub fn is_identity(&self) -> bool {
         self.identity
     }
@@ -197,6 +219,7 @@ impl StateReduction {
         &self.names
     }
 
+    /// Reduced-coordinate index of an independent joint by name.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.names.iter().position(|n| n == name)
     }
@@ -255,6 +278,7 @@ pub struct ReducedWorkspace {
 }
 
 impl ReducedWorkspace {
+    /// Buffers sized for `model` and `reduction`.
     pub fn new(model: &Model, reduction: &StateReduction) -> Self {
         let (n, m) = (reduction.full_dof(), reduction.reduced_dof());
         Self {

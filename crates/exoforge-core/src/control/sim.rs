@@ -70,17 +70,23 @@ pub enum Mode {
 /// One actuated joint: actuator, torque loop, impedance gains, sensors, limits.
 #[derive(Clone, Debug)]
 pub struct JointControl {
+    /// The joint's name (an independent joint of the model).
     pub name: String,
     /// Index among the independent coordinates.
     pub coordinate: usize,
+    /// The actuator driving it.
     pub actuator: Actuator,
     /// The torque loop as built (cloned into every state); `None` for a stiff drive.
     pub torque_loop: Option<TorqueLoop>,
     /// Unit steady state of the Smith predictor's model (−A⁻¹B), if A is invertible.
     pub model_unit_state: Option<Vec<f64>>,
+    /// Impedance stiffness K (N·m/rad), eq. 13.
     pub stiffness_nm_per_rad: f64,
+    /// Impedance damping D (N·m·s/rad), eq. 13.
     pub damping_nms_per_rad: f64,
+    /// Joint encoder counts per revolution (0 = ideal).
     pub joint_encoder_counts_per_rev: f64,
+    /// The safety layer's limits for this joint.
     pub safety: JointSafety,
 }
 
@@ -88,28 +94,47 @@ pub struct JointControl {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Fault {
     /// The motor side of joint `joint` (index into the actuated joints) locks at `at_s`.
-    MotorSeizure { joint: usize, at_s: f64 },
+    MotorSeizure {
+        /// Index into the actuated joints.
+        joint: usize,
+        /// Time of the seizure (s).
+        at_s: f64,
+    },
     /// The controller stops updating its outputs at `at_s` (a hung real-time task).
-    ControllerStall { at_s: f64 },
+    ControllerStall {
+        /// Time of the stall (s).
+        at_s: f64,
+    },
 }
 
 /// Everything the simulator needs, validated by [`Simulator::new`].
 #[derive(Clone, Debug)]
 pub struct SimulatorSpec {
+    /// The exoskeleton's and limb's kinematic tree.
     pub model: Model,
+    /// The map q = T q_r + q₀ of its closed chains (T = I without).
     pub reduction: StateReduction,
+    /// The actuated joints.
     pub joints: Vec<JointControl>,
     /// Viscous damping of every independent coordinate (bearings, the human joint) (N·m·s/rad).
     pub passive_damping: Vec<f64>,
+    /// Controller sample rate f_s (Hz).
     pub control_rate_hz: f64,
+    /// What the outer loop does.
     pub mode: Mode,
+    /// Cut-off of the filtered derivative s/(1 + s/ω_c) that estimates q̇ (Hz).
     pub velocity_filter_hz: f64,
+    /// Whether the outer loop adds G_r(q) at the measured angles.
     pub gravity_compensation: bool,
+    /// Factor on the compensated gravity (1 = exact model).
     pub gravity_compensation_scale: f64,
+    /// Longest silence of the controller before the watchdog trips (s).
     pub watchdog_timeout_s: f64,
     /// Standard deviation of white noise on each measured torque (N·m).
     pub torque_noise_nm: f64,
+    /// Seed of the torque noise (SplitMix64).
     pub noise_seed: u64,
+    /// Injected faults.
     pub faults: Vec<Fault>,
     /// Multibody steps per controller sample (0 = choose).
     pub multibody_steps: usize,
@@ -125,13 +150,17 @@ pub struct SimulatorSpec {
 /// The reference of one actuated joint at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Setpoint {
+    /// Reference angle r_q (rad).
     pub position_rad: f64,
+    /// Reference velocity r_q̇ (rad/s).
     pub velocity_rad_per_s: f64,
+    /// Feed-forward torque τ_ff (N·m).
     pub torque_ff_nm: f64,
 }
 
 /// Supplies setpoints; called once per joint per controller sample.
 pub trait SetpointSource {
+    /// The setpoint of actuated joint `joint` at `time_s` (s).
     fn setpoint(&mut self, joint: usize, time_s: f64) -> Setpoint;
 }
 
@@ -162,11 +191,13 @@ pub const CHANNELS: [&str; 7] = [
 /// (the capacity is sized by [`SimulationLog::for_run`]).
 #[derive(Clone, Debug, Default)]
 pub struct SimulationLog {
+    /// Names of the actuated joints.
     pub joint_names: Vec<String>,
     /// Unit of each joint's command (V or Nm).
     pub command_units: Vec<&'static str>,
     /// Record every n-th controller sample.
     pub record_every: usize,
+    /// Time of each record (s).
     pub time_s: Vec<f64>,
     /// data[joint][channel] (see [`CHANNELS`]).
     pub data: Vec<[Vec<f64>; 7]>,
@@ -197,14 +228,17 @@ impl SimulationLog {
         }
     }
 
+    /// Number of records.
     pub fn len(&self) -> usize {
         self.time_s.len()
     }
 
+    /// Whether nothing is recorded.
     pub fn is_empty(&self) -> bool {
         self.time_s.is_empty()
     }
 
+    /// Drops the records, keeping the capacity.
     pub fn clear(&mut self) {
         self.time_s.clear();
         for d in &mut self.data {
@@ -271,19 +305,27 @@ pub struct Simulator {
 /// The mutable state of a run.
 #[derive(Clone, Debug)]
 pub struct SimState {
+    /// Simulated time (s).
     pub time_s: f64,
+    /// Controller samples since the reset.
     pub tick: u64,
     /// Independent coordinates and velocities.
     pub q: Vec<f64>,
+    /// Independent velocities q̇_r (rad/s).
     pub qd: Vec<f64>,
     /// Actuator states (per actuated joint).
     pub act: Vec<ActuatorState>,
     /// Last controller outputs and signals (per actuated joint).
     pub command: Vec<f64>,
+    /// Outer loop's torque reference τ_ref (N·m).
     pub tau_ref: Vec<f64>,
+    /// Measured torque (N·m): [`Actuator::measured_torque`] plus the noise.
     pub tau_meas: Vec<f64>,
+    /// Reference angle r_q (rad).
     pub reference: Vec<f64>,
+    /// Filtered-derivative velocity estimate (rad/s).
     pub velocity_estimate: Vec<f64>,
+    /// The first safety trip, latched.
     pub trip: Option<SafetyTrip>,
     loops: Vec<Option<TorqueLoop>>,
     velocity: Vec<FilteredDerivative>,
@@ -497,11 +539,15 @@ pub(crate) fn delay_substeps_for(
 /// The outcome of [`Simulator::run`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunOutcome {
+    /// Controller samples run.
     pub samples: u64,
+    /// The safety trip, if one happened (it may predate the run).
     pub trip: Option<SafetyTrip>,
 }
 
 impl Simulator {
+    /// Validates `spec` and chooses the multibody step and the actuator sub-steps (module docs); a
+    /// stiff or oversized configuration is an error naming its inputs.
     pub fn new(spec: SimulatorSpec) -> Result<Self, ControlError> {
         let SimulatorSpec {
             model,
@@ -631,18 +677,23 @@ impl Simulator {
         })
     }
 
+    /// The kinematic tree.
     pub fn model(&self) -> &Model {
         &self.model
     }
+    /// The closed-chain reduction.
     pub fn reduction(&self) -> &StateReduction {
         &self.reduction
     }
+    /// The actuated joints.
     pub fn joints(&self) -> &[JointControl] {
         &self.joints
     }
+    /// Controller sample rate (Hz).
     pub fn control_rate_hz(&self) -> f64 {
         self.rate_hz
     }
+    /// The outer-loop mode.
     pub fn mode(&self) -> Mode {
         self.mode
     }
