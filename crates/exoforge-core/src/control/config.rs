@@ -1522,7 +1522,7 @@ impl ControlConfig {
         })?;
         let (_, _, n_sub) = simulator.integration_steps();
         notes.push(format!(
-            "integration: RK4, multibody step {:.3} ms ({:.3} ms controller sample), {n_sub} actuator sub-steps per multibody step",
+            "integration: multibody step {:.3} ms ({:.3} ms controller sample; RK4 on the joints' residual from their path), {n_sub} actuator RK4 sub-steps per multibody step (the joints coupled in them)",
             1e3 * simulator.multibody_step_s(),
             1e3 / rate
         ));
