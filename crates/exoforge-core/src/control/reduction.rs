@@ -24,30 +24,49 @@ use crate::workspace::Workspace;
 /// One dependent joint: q_dep = Σ coefficient·q_indep + offset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DependentJoint {
+    /// The dependent joint's name.
     pub joint: String,
     /// (independent joint name, coefficient).
     pub terms: Vec<(String, f64)>,
+    /// The constant offset q₀ of the relation (rad).
     pub offset_rad: f64,
 }
 
+/// A [`DependentJoint`] list that does not make a valid reduction.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ReductionError {
     #[error("dependent joint '{name}': unknown joint; the model has: {allowed}")]
-    UnknownJoint { name: String, allowed: String },
-    #[error("dependent joint '{dependent}': term joint '{name}' is not an independent joint of the model; independent joints: {allowed}")]
-    NotIndependent {
-        dependent: String,
+    /// The dependent joint is not in the model.
+    UnknownJoint {
+        /// The name given.
         name: String,
+        /// The model's joints.
         allowed: String,
     },
+    /// A term names a joint that is not independent.
+    #[error("dependent joint '{dependent}': term joint '{name}' is not an independent joint of the model; independent joints: {allowed}")]
+    NotIndependent {
+        /// The dependent joint.
+        dependent: String,
+        /// The term's joint.
+        name: String,
+        /// The independent joints.
+        allowed: String,
+    },
+    /// The same joint appears twice as dependent.
     #[error("joint '{0}' is declared dependent twice")]
     Duplicate(String),
+    /// A coefficient or offset is not finite.
     #[error("dependent joint '{name}': {field} = {value}; allowed: a finite number")]
     NonFinite {
+        /// The dependent joint.
         name: String,
+        /// `coefficient` or `offset_rad`.
         field: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// No joint is left independent.
     #[error("every joint is dependent: at least one independent joint is needed")]
     NoIndependent,
 }
@@ -85,6 +104,8 @@ impl StateReduction {
         .with_mass_terms()
     }
 
+    /// The reduction of `model` with the `dependent` joints' linear relations (eq. 2); every other
+    /// joint is independent, in model order.
     pub fn new(model: &Model, dependent: &[DependentJoint]) -> Result<Self, ReductionError> {
         if dependent.is_empty() {
             return Ok(Self::identity(model));
@@ -188,6 +209,7 @@ impl StateReduction {
         self.independent.len()
     }
 
+    /// Whether T = I (no dependent joint).
     pub fn is_identity(&self) -> bool {
         self.identity
     }
@@ -197,6 +219,7 @@ impl StateReduction {
         &self.names
     }
 
+    /// Reduced-coordinate index of an independent joint by name.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.names.iter().position(|n| n == name)
     }
@@ -255,6 +278,7 @@ pub struct ReducedWorkspace {
 }
 
 impl ReducedWorkspace {
+    /// Buffers sized for `model` and `reduction`.
     pub fn new(model: &Model, reduction: &StateReduction) -> Self {
         let (n, m) = (reduction.full_dof(), reduction.reduced_dof());
         Self {
@@ -288,43 +312,87 @@ impl StateReduction {
         tau_r: &[f64],
         qdd_r: &mut [f64],
     ) -> Result<(), DynamicsError> {
+        self.forward_dynamics_impl(model, rw, q_r, qd_r, tau_r, qdd_r, true)
+    }
+
+    /// [`StateReduction::forward_dynamics`] at the q_r of the last call on `rw` (another q̇_r
+    /// or τ_r): the RNEA's bias and the substitution with the factor of M_r(q_r) kept from
+    /// that call (no CRBA, no factorisation).
+    pub fn forward_dynamics_at_last_q(
+        &self,
+        model: &Model,
+        rw: &mut ReducedWorkspace,
+        q_r: &[f64],
+        qd_r: &[f64],
+        tau_r: &[f64],
+        qdd_r: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        self.forward_dynamics_impl(model, rw, q_r, qd_r, tau_r, qdd_r, false)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn forward_dynamics_impl(
+        &self,
+        model: &Model,
+        rw: &mut ReducedWorkspace,
+        q_r: &[f64],
+        qd_r: &[f64],
+        tau_r: &[f64],
+        qdd_r: &mut [f64],
+        factor_mass: bool,
+    ) -> Result<(), DynamicsError> {
         let m = self.reduced_dof();
         self.expand(q_r, &mut rw.q);
         self.expand_velocity(qd_r, &mut rw.qd);
-        if let Some(index) =
-            rw.q.iter()
-                .chain(&rw.qd)
-                .chain(tau_r)
-                .position(|v| !v.is_finite())
-        {
-            return Err(DynamicsError::NonFinite {
-                what: "reduced state or torque",
-                index: index % self.n,
-                value: f64::NAN,
-            });
+        // The sum is finite if every term is (and can overflow only from huge finite terms):
+        // the terms are searched only when it is not.
+        let sum: f64 = rw.q.iter().chain(&rw.qd).chain(tau_r).sum();
+        if !sum.is_finite() {
+            if let Some(index) =
+                rw.q.iter()
+                    .chain(&rw.qd)
+                    .chain(tau_r)
+                    .position(|v| !v.is_finite())
+            {
+                return Err(DynamicsError::NonFinite {
+                    what: "reduced state or torque",
+                    index: index % self.n,
+                    value: f64::NAN,
+                });
+            }
         }
         let bias = nonlinear_effects(model, &mut rw.ws, &rw.q, &rw.qd);
         rw.tau.copy_from_slice(bias);
         self.project(&rw.tau, &mut rw.bias_r);
-        let h = if model.is_planar() {
-            crba(model, &mut rw.ws, &rw.q)
-        } else {
-            crba_on_transforms(model, &mut rw.ws)
-        };
-        let h = h.as_slice();
-        rw.mass_r.fill(0.0);
-        for &(rs, ij, ab) in &self.mass_terms {
-            rw.mass_r[rs] += ab * h[ij];
-        }
         for (k, out) in qdd_r.iter_mut().enumerate() {
             *out = tau_r[k] - rw.bias_r[k];
         }
-        cholesky_factor(&mut rw.mass_r, m).map_err(|pivot| DynamicsError::SingularMassMatrix {
-            joint: self.names[pivot.0].clone(),
-            pivot: pivot.1,
-        })?;
+        if factor_mass {
+            let h = if model.is_planar() {
+                crba(model, &mut rw.ws, &rw.q)
+            } else {
+                crba_on_transforms(model, &mut rw.ws)
+            };
+            let h = h.as_slice();
+            rw.mass_r.fill(0.0);
+            for &(rs, ij, ab) in &self.mass_terms {
+                rw.mass_r[rs] += ab * h[ij];
+            }
+            cholesky_factor(&mut rw.mass_r, m).map_err(|pivot| {
+                DynamicsError::SingularMassMatrix {
+                    joint: self.names[pivot.0].clone(),
+                    pivot: pivot.1,
+                }
+            })?;
+        }
         cholesky_substitute(&rw.mass_r, m, qdd_r);
         Ok(())
+    }
+
+    /// Solves M_r x = b in place with the factor of the last
+    /// [`StateReduction::forward_dynamics`] on `rw` (its M_r).
+    pub fn solve_mass(&self, rw: &ReducedWorkspace, b: &mut [f64]) {
+        cholesky_substitute(&rw.mass_r, self.reduced_dof(), b);
     }
 
     /// G_r(q_r) = Tᵀ G(T q_r + q₀) into `g_r`.
