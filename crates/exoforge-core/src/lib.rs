@@ -6,6 +6,7 @@
 //! joint power = τ·q̇.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod anthropometry;
 pub mod control;
