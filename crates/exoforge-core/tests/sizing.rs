@@ -115,6 +115,17 @@ fn reflected_inertia_is_limited_relative_to_the_limb() {
     let e = evaluate(&profile(), &req, &motor(), Some(&gearbox()), &settings());
     assert_eq!(e.check(CheckId::RotorInertia).status, CheckStatus::Pass);
     assert!(e.check(CheckId::RotorInertia).limit.is_none());
+    // A drive that goes slack in swing has no transparency limit, whichever order the demand
+    // was given the limb's inertia and the slack transmission.
+    for p in [
+        profile().with_limb_inertia(0.08).decoupled_in_swing(),
+        profile().decoupled_in_swing().with_limb_inertia(0.08),
+    ] {
+        let e = evaluate(&p, &req, &motor(), Some(&gearbox()), &settings());
+        let c = e.check(CheckId::RotorInertia);
+        assert_eq!(c.status, CheckStatus::Pass);
+        assert!(c.limit.is_none() && c.note.contains("slack"), "{}", c.note);
+    }
 }
 
 #[test]

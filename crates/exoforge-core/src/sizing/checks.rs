@@ -1098,7 +1098,9 @@ pub(crate) fn motor_checks(
     let j_total = rotor.unwrap_or(0.0) + j_gear;
     let reflected = rotor.map(|j| (j + j_gear) * n * n);
     sink.put(match (reflected, s.rotor_inertia_policy) {
-        (Some(r), _) => match p.limb_inertia_kgm2 {
+        // A transmission slack in swing is never back-driven by the wearer: no limit then,
+        // whether or not the limb's inertia is known.
+        (Some(r), _) => match p.limb_inertia_kgm2.filter(|_| p.backdriven_in_swing) {
             Some(limb) => Check {
                 note: "limit = max_reflected_inertia_ratio × the limb's own inertia about the joint (everything distal, limb straight)",
                 ..upper(RotorInertia, r, s.max_reflected_inertia_ratio * limb)
