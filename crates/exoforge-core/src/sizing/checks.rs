@@ -841,6 +841,19 @@ impl MotorDemand {
         side
     }
 
+    /// The motor's mean square torque at ratio `n` is computed without heavy cancellation: its
+    /// sum is at least 10⁻³ of the sum of its terms' magnitudes, so its relative rounding error
+    /// stays near 10⁻¹². Only the cross term 2J·(Σwτᵈq̈/η + ηΣwτᵇq̈) can be negative, and it does
+    /// not depend on N, so a demand well conditioned at one ratio is so at every ratio nearer
+    /// the extremes of A/N² + C·N².
+    pub(crate) fn mean_square_well_conditioned(&self, n: f64, eta: f64, j_total: f64) -> bool {
+        let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
+        let [_, s_dd, s_bb, s_aa, s_da, s_ba] = self.sums;
+        let squares = d * d * s_dd + e * e * s_bb + inertial * inertial * s_aa;
+        let cross = 2.0 * inertial * (d * s_da + e * s_ba);
+        squares + cross >= 1e-3 * (squares + cross.abs())
+    }
+
     /// [`MotorDemand::side`] but for the two maxima (NaN): the figures from the sums alone.
     fn side_without_maxima(&self, n: f64, eta: f64, j_total: f64) -> MotorSide {
         let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
@@ -885,7 +898,7 @@ impl MotorDemand {
         env: Option<(f64, f64)>,
     ) -> Option<((f64, f64), (f64, f64))> {
         let w = MaximaWeights::new(n, eta, j_total, env);
-        if !w.nonnegative() {
+        if !w.nonnegative() || !w.finite() {
             return None;
         }
         let (peak_low, envelope_low) = w.maxima_over(std::slice::from_ref(&self.witnesses), true);
@@ -926,6 +939,18 @@ impl MaximaWeights {
             torque,
             speed,
         }
+    }
+
+    fn finite(&self) -> bool {
+        [
+            self.driving,
+            self.driven,
+            self.inertial,
+            self.torque,
+            self.speed,
+        ]
+        .iter()
+        .all(|w| w.is_finite())
     }
 
     fn nonnegative(&self) -> bool {
@@ -1081,9 +1106,10 @@ impl CheckSink for Verdict {
 }
 
 /// Every motor check ([`CheckId::is_motor`]), each put into `sink` once (those from the sums
-/// first, then those needing the pass over the samples unless the sink is settled), at ratio
-/// `n`, efficiency `eta` and gearbox input inertia `j_gear`; returns the motor-side figures and
-/// the reflected inertia.
+/// first, then those needing the pass over the samples unless the sink is settled or takes
+/// them settled by bounds), at ratio `n`, efficiency `eta` and gearbox input inertia `j_gear`;
+/// returns the motor-side figures (the peak and the envelope NaN when the pass was skipped)
+/// and the reflected inertia.
 pub(crate) fn motor_checks(
     p: &MotorDemand,
     m: &MotorSpec,

@@ -94,7 +94,7 @@ pub fn mass_feedback<E>(
         if carried.is_empty() {
             carried = vec![None; profiles.len()];
         }
-        // The joints are independent: searched in parallel (each search is serial).
+        // The joints are independent: searched in parallel.
         let chosen: Vec<Choice> = profiles
             .par_iter()
             .map(|p| order.best(p, motors, gearboxes, settings))

@@ -137,7 +137,7 @@ impl JointProfile {
     }
 
     /// The same demand with the limb's own inertia about the joint (kg·m²) for the
-    /// reflected-inertia check.
+    /// reflected-inertia check (not applied to a drive slack in swing, [`Self::decoupled_in_swing`]).
     pub fn with_limb_inertia(mut self, limb_inertia_kgm2: f64) -> Self {
         self.limb_inertia_kgm2 = Some(limb_inertia_kgm2);
         self

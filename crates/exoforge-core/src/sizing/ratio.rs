@@ -40,8 +40,9 @@ impl Default for RatioStudyOptions {
 pub struct RatioStudy {
     /// The motor's key ([`MotorSpec::key`]).
     pub motor: String,
-    /// Lowest and highest ratio passing every motor check (`None`: none in the range); every
-    /// ratio between them passes (each check passes on an interval of N).
+    /// Lowest and highest ratio passing every motor check (`None`: no point of the grid passes;
+    /// a band narrower than the grid's spacing is not found); every ratio between them passes
+    /// (each check passes on an interval of N).
     pub band: Option<(f64, f64)>,
     /// The ratio minimising the RMS motor torque, within the range: N* = (⟨c²⟩/⟨q̈²⟩)^¼ / √J
     /// clamped to it (the top of the range without rotor inertia or acceleration).
@@ -101,18 +102,26 @@ fn motor_pass(
 
 /// The checks at the ratio minimising the RMS motor torque: whether one of them rejects every
 /// ratio — a required figure missing (independent of N), or the RMS torque or the winding
-/// temperature (increasing in the RMS current) failing there, where they are smallest. A margin
-/// within 10⁻⁹ of the limit does not count (rounding could let a neighbour pass).
-#[derive(Default)]
-struct RejectsEveryRatio(bool);
+/// temperature (increasing in the RMS current) failing there, where they are smallest. Counted
+/// only when the mean square there is well conditioned
+/// ([`MotorDemand::mean_square_well_conditioned`]: rounding cannot let a neighbour pass) and the
+/// value exceeds its limit by more than 10⁻⁹ of the limit; a thermal runaway does not count.
+struct RejectsEveryRatio {
+    well_conditioned: bool,
+    rejects: bool,
+}
 
 impl CheckSink for RejectsEveryRatio {
     fn put(&mut self, c: Check) {
         use CheckId::*;
         let smallest_here = matches!(c.id, MotorRmsTorque | WindingTemperature);
-        self.0 |= match c.status {
+        let clearly_over = c
+            .value
+            .zip(c.limit)
+            .is_some_and(|(v, l)| v - l > 1e-9 * l.abs());
+        self.rejects |= match c.status {
             CheckStatus::MissingData => true,
-            CheckStatus::Fail => smallest_here && c.margin.is_none_or(|m| m < -1e-9),
+            CheckStatus::Fail => self.well_conditioned && smallest_here && clearly_over,
             _ => false,
         };
     }
@@ -148,7 +157,16 @@ pub fn ratio_study(
         hi
     }
     .clamp(lo, hi);
-    let mut at_optimum = (WorstRejection::default(), RejectsEveryRatio::default());
+    // The RMS torque is smallest at `optimum` only for a nonnegative inertia (J < 0, no
+    // physical motor, would put it elsewhere): otherwise the shortcut below is not taken.
+    let mut at_optimum = (
+        WorstRejection::default(),
+        RejectsEveryRatio {
+            well_conditioned: j >= 0.0
+                && p.mean_square_well_conditioned(optimum, s.default_gear_efficiency, j),
+            rejects: false,
+        },
+    );
     let (side, _) = motor_checks(
         p,
         motor,
@@ -166,7 +184,7 @@ pub fn ratio_study(
     // So the passing grid points are consecutive, from the first to the last.
     let passes_at = |k: usize| motor_passes(p, motor, grid(k), s);
     let failing_at = |k: usize| motor_pass(p, motor, grid(k), s).1;
-    let (first, last) = if at_optimum.1 .0 {
+    let (first, last) = if at_optimum.1.rejects {
         (None, 0)
     } else if optimum_passes {
         // A passing ratio splits the grid: below it the points fail then pass, above it they
@@ -242,4 +260,176 @@ fn partition_point(range: std::ops::Range<usize>, mut pred: impl FnMut(usize) ->
         }
     }
     lo
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sizing::profile::JointProfile;
+
+    /// The study as first written: the whole grid computed, scanned from each end to its first
+    /// passing point, the edges refined by the same bisection. The oracle of the test below.
+    fn by_scanning(
+        p: &MotorDemand,
+        motor: &MotorSpec,
+        s: &Settings,
+        o: &RatioStudyOptions,
+    ) -> RatioStudy {
+        let (lo, hi) = (
+            o.min_ratio.max(1e-3),
+            o.max_ratio.max(o.min_ratio.max(1e-3)),
+        );
+        let points = o.points.max(2);
+        let grid: Vec<f64> = (0..points)
+            .map(|k| lo * (hi / lo).powf(k as f64 / (points - 1) as f64))
+            .collect();
+        let passes_at = |k: usize| motor_passes(p, motor, grid[k], s);
+        let failing_at = |k: usize| motor_pass(p, motor, grid[k], s).1;
+        let refine = |mut good: f64, mut bad: f64| {
+            for _ in 0..26 {
+                let mid = (good * bad).sqrt();
+                if motor_passes(p, motor, mid, s) {
+                    good = mid;
+                } else {
+                    bad = mid;
+                }
+            }
+            good
+        };
+        let (band, below, above) = match (0..points).find(|&k| passes_at(k)) {
+            Some(i) => {
+                let j = (i..points).rev().find(|&k| passes_at(k)).unwrap_or(i);
+                let (a, below) = if i > 0 {
+                    (refine(grid[i], grid[i - 1]), failing_at(i - 1))
+                } else {
+                    (grid[i], None)
+                };
+                let (b, above) = if j + 1 < points {
+                    (refine(grid[j], grid[j + 1]), failing_at(j + 1))
+                } else {
+                    (grid[j], None)
+                };
+                (Some((a, b)), below, above)
+            }
+            None => (None, failing_at(points - 1), None),
+        };
+        let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
+        let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
+        let optimum = if j > 0.0 && a2 > 0.0 {
+            ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()
+        } else {
+            hi
+        }
+        .clamp(lo, hi);
+        let (ok, _, rms) = motor_pass(p, motor, optimum, s);
+        RatioStudy {
+            motor: motor.key.clone(),
+            band,
+            optimum_ratio: optimum,
+            optimum_rms_torque_nm: rms,
+            optimum_passes: ok,
+            limiting_below: below,
+            limiting_above: above,
+        }
+    }
+
+    /// The shortcuts (no band when the RMS torque or the winding temperature fails at the
+    /// optimum, bisection from a passing optimum) return exactly what the scans return, over
+    /// motors from hopeless to oversized (with and without thermal data, a negative inertia the
+    /// shortcut must not trust) and grids down to two points, one ratio, and an optimum
+    /// clamped at either end.
+    #[test]
+    fn the_shortcuts_return_what_the_scans_return() {
+        let n = 61;
+        let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.016).collect();
+        let torque: Vec<f64> = (0..n)
+            .map(|i| 35.0 * (0.1 * i as f64).sin() + 4.0)
+            .collect();
+        let velocity: Vec<f64> = (0..n).map(|i| 2.5 * (0.1 * i as f64 + 0.3).cos()).collect();
+        let acceleration: Vec<f64> = (0..n)
+            .map(|i| 40.0 * (0.1 * i as f64 + 1.9).sin())
+            .collect();
+        let p = JointProfile::new(
+            "knee",
+            time,
+            &torque,
+            velocity,
+            acceleration,
+            Some(0.976),
+            6.0,
+            1.0,
+            1.0,
+        )
+        .unwrap();
+        let demand = MotorDemand::of(&p);
+        let s = Settings::default();
+        let (mut studies, mut bands, mut no_band_by_shortcut, mut by_bisection) = (0, 0, 0, 0);
+        for continuous in [0.02, 0.08, 0.2, 0.5, 2.0] {
+            for inertia in [Some(3e-6), Some(1e-4), Some(-1e-4), None] {
+                for thermal in [false, true] {
+                    let m = MotorSpec {
+                        key: format!("M{continuous}/{inertia:?}/{thermal}"),
+                        nominal_voltage_v: Some(24.0),
+                        no_load_speed_radps: Some(500.0),
+                        continuous_torque_nm: Some(continuous),
+                        stall_torque_nm: Some(12.0 * continuous),
+                        torque_constant_nm_per_a: Some(0.05),
+                        terminal_resistance_ohm: Some(0.4),
+                        rotor_inertia_kgm2: inertia,
+                        thermal_resistance_winding_housing_k_per_w: thermal.then_some(2.0),
+                        thermal_resistance_housing_ambient_k_per_w: thermal.then_some(5.0),
+                        max_winding_temperature_k: thermal.then_some(398.15),
+                        mass_kg: Some(0.4),
+                        needs_gearbox: true,
+                        ..Default::default()
+                    };
+                    for (min_ratio, max_ratio, points) in [
+                        (1.0, 400.0, 120),
+                        (1.0, 400.0, 2),
+                        (30.0, 30.0, 5),
+                        (1.0, 3.0, 7),
+                        (150.0, 400.0, 9),
+                    ] {
+                        let o = RatioStudyOptions {
+                            min_ratio,
+                            max_ratio,
+                            points,
+                        };
+                        let fast = ratio_study(&demand, &m, &s, &o);
+                        assert_eq!(fast, by_scanning(&demand, &m, &s, &o), "{} {o:?}", m.key);
+                        studies += 1;
+                        bands += usize::from(fast.band.is_some());
+                        by_bisection += usize::from(fast.optimum_passes);
+                        let j = inertia.unwrap_or(0.0);
+                        let mut at = RejectsEveryRatio {
+                            well_conditioned: j >= 0.0
+                                && demand.mean_square_well_conditioned(
+                                    fast.optimum_ratio,
+                                    s.default_gear_efficiency,
+                                    j,
+                                ),
+                            rejects: false,
+                        };
+                        motor_checks(
+                            &demand,
+                            &m,
+                            fast.optimum_ratio,
+                            s.default_gear_efficiency,
+                            0.0,
+                            &s,
+                            &mut at,
+                        );
+                        no_band_by_shortcut += usize::from(at.rejects);
+                    }
+                }
+            }
+        }
+        // Both shortcuts and the scans all ran (24 bands, 158 studies without a band found by
+        // the shortcut, 6 bisected from a passing optimum).
+        assert_eq!(studies, 200);
+        assert!(
+            bands >= 20 && no_band_by_shortcut >= 100 && by_bisection >= 5,
+            "{bands} bands, {no_band_by_shortcut} by the shortcut, {by_bisection} bisected"
+        );
+    }
 }

@@ -194,8 +194,8 @@ pub fn select_joint(
     let total = motors
         .last()
         .map_or(0, |m| offsets[motors.len() - 1] + count(m));
-    // Each of rayon's jobs takes a run of consecutive combinations in ascending order: its
-    // motor index is found by bisection at the run's start, then follows the run.
+    // Rayon's jobs usually take runs of consecutive combinations in ascending order: the motor
+    // index follows such a run from the previous one, and is found by bisection otherwise.
     let motor_of = |last: &mut Option<usize>, c: usize| {
         let i = match *last {
             Some(mut i) if offsets[i] <= c => {
