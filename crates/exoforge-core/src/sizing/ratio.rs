@@ -204,19 +204,7 @@ pub fn ratio_study(
         let last = first.and_then(|i| (i..points).rev().find(|&k| passes_at(k)));
         (first, last.unwrap_or(0))
     };
-    // Bisection in log N between neighbouring grid points: 26 halvings leave
-    // ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
-    let refine = |mut good: f64, mut bad: f64| {
-        for _ in 0..26 {
-            let mid = (good * bad).sqrt();
-            if motor_passes(p, motor, mid, s) {
-                good = mid;
-            } else {
-                bad = mid;
-            }
-        }
-        good
-    };
+    let refine = |good: f64, bad: f64| refine_edge(p, motor, s, good, bad);
     let (band, below, above) = match first {
         Some(i) => {
             let j = last.max(i);
@@ -244,6 +232,26 @@ pub fn ratio_study(
         limiting_below: below,
         limiting_above: above,
     }
+}
+
+/// A band edge between a passing ratio `good` and a failing neighbour `bad`, by bisection in
+/// log N: 26 halvings leave ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
+fn refine_edge(
+    p: &MotorDemand,
+    motor: &MotorSpec,
+    s: &Settings,
+    mut good: f64,
+    mut bad: f64,
+) -> f64 {
+    for _ in 0..26 {
+        let mid = (good * bad).sqrt();
+        if motor_passes(p, motor, mid, s) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    good
 }
 
 /// The first index of `range` at which `pred` is false, for a `pred` true on a prefix of it and
@@ -285,17 +293,7 @@ mod tests {
             .collect();
         let passes_at = |k: usize| motor_passes(p, motor, grid[k], s);
         let failing_at = |k: usize| motor_pass(p, motor, grid[k], s).1;
-        let refine = |mut good: f64, mut bad: f64| {
-            for _ in 0..26 {
-                let mid = (good * bad).sqrt();
-                if motor_passes(p, motor, mid, s) {
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-            good
-        };
+        let refine = |good: f64, bad: f64| refine_edge(p, motor, s, good, bad);
         let (band, below, above) = match (0..points).find(|&k| passes_at(k)) {
             Some(i) => {
                 let j = (i..points).rev().find(|&k| passes_at(k)).unwrap_or(i);
