@@ -145,13 +145,10 @@ fn every_ratio_inside_a_band_passes_and_just_outside_fails() {
     // No point of the study's grid outside a band passes (the band's edges are found by
     // bisection from a passing ratio: a passing grid point it skipped would show here), and a
     // motor without a band passes at none.
-    let points = o.points.max(2);
-    let grid =
-        |k: usize| o.min_ratio * (o.max_ratio / o.min_ratio).powf(k as f64 / (points - 1) as f64);
     let mut outside = 0;
     for (p, studies) in d.with_design.iter().zip(&d.ratio_studies) {
         for st in studies {
-            for r in (0..points).map(grid) {
+            for r in (0..o.grid_points()).map(|k| o.grid_ratio(k)) {
                 if !st.contains(r) {
                     outside += 1;
                     assert!(

@@ -837,7 +837,8 @@ impl MotorDemand {
         env: Option<(f64, f64)>,
     ) -> MotorSide {
         let mut side = self.side_without_maxima(n, eta, j_total);
-        (side.peak_torque_nm, side.envelope) = self.maxima(n, eta, j_total, env);
+        let w = MaximaWeights::new(n, eta, j_total, env);
+        (side.peak_torque_nm, side.envelope) = self.maxima(&w, env.is_some());
         side
     }
 
@@ -847,23 +848,26 @@ impl MotorDemand {
     /// not depend on N, so a demand well conditioned at one ratio is so at every ratio nearer
     /// the extremes of A/N² + C·N².
     pub(crate) fn mean_square_well_conditioned(&self, n: f64, eta: f64, j_total: f64) -> bool {
+        let (squares, cross) = self.weighted_square_terms(n, eta, j_total);
+        squares + cross >= 1e-3 * (squares + cross.abs())
+    }
+
+    /// Σw·τ_m² = (d²Σwτᵈ² + e²Σwτᵇ² + I²Σwq̈²) + 2I(dΣwτᵈq̈ + eΣwτᵇq̈), as (squares, cross
+    /// term), d = 1/(Nη), e = η/N, I = J·N.
+    fn weighted_square_terms(&self, n: f64, eta: f64, j_total: f64) -> (f64, f64) {
         let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
         let [_, s_dd, s_bb, s_aa, s_da, s_ba] = self.sums;
-        let squares = d * d * s_dd + e * e * s_bb + inertial * inertial * s_aa;
-        let cross = 2.0 * inertial * (d * s_da + e * s_ba);
-        squares + cross >= 1e-3 * (squares + cross.abs())
+        (
+            d * d * s_dd + e * e * s_bb + inertial * inertial * s_aa,
+            2.0 * inertial * (d * s_da + e * s_ba),
+        )
     }
 
     /// [`MotorDemand::side`] but for the two maxima (NaN): the figures from the sums alone.
     fn side_without_maxima(&self, n: f64, eta: f64, j_total: f64) -> MotorSide {
-        let (d, e, inertial) = (1.0 / (n * eta), eta / n, j_total * n);
-        let [sw, s_dd, s_bb, s_aa, s_da, s_ba] = self.sums;
-        let sum_t2 = d * d * s_dd
-            + e * e * s_bb
-            + inertial * inertial * s_aa
-            + 2.0 * inertial * (d * s_da + e * s_ba);
+        let (squares, cross) = self.weighted_square_terms(n, eta, j_total);
         MotorSide {
-            rms_torque_nm: (sum_t2.max(0.0) / sw).sqrt(),
+            rms_torque_nm: ((squares + cross).max(0.0) / self.sums[0]).sqrt(),
             peak_torque_nm: f64::NAN,
             peak_speed_radps: n * self.max_speed_radps,
             envelope: f64::NAN,
@@ -873,15 +877,14 @@ impl MotorDemand {
 
     /// (max |τ_m|, max |τ_m/T_s + ω_m/ω₀|) over the samples — the one pass over them; the
     /// second NaN without an envelope.
-    fn maxima(&self, n: f64, eta: f64, j_total: f64, env: Option<(f64, f64)>) -> (f64, f64) {
-        let w = MaximaWeights::new(n, eta, j_total, env);
+    fn maxima(&self, w: &MaximaWeights, with_envelope: bool) -> (f64, f64) {
         // Every weight ≥ 0 (as it is for any physical drive): the undominated samples suffice.
         let lanes = if w.nonnegative() {
             &self.extreme
         } else {
             &self.all
         };
-        w.maxima_over(lanes, env.is_some())
+        w.maxima_over(lanes, with_envelope)
     }
 
     /// Bounds of [`MotorDemand::maxima`] without the pass over the samples, for nonnegative
@@ -890,14 +893,7 @@ impl MotorDemand {
     /// I·max|q̈| (τᵇ = 0 on the driving samples, τᵈ = 0 on the others; e in place of d) and
     /// |a·τ_m + b·q̇| ≤ a·that + b·max|q̇|. Each rounded operation is monotone, so the
     /// computed bounds hold for the computed maxima, not only for the exact ones.
-    fn maxima_bounds(
-        &self,
-        n: f64,
-        eta: f64,
-        j_total: f64,
-        env: Option<(f64, f64)>,
-    ) -> Option<((f64, f64), (f64, f64))> {
-        let w = MaximaWeights::new(n, eta, j_total, env);
+    fn maxima_bounds(&self, w: &MaximaWeights) -> Option<((f64, f64), (f64, f64))> {
         if !w.nonnegative() || !w.finite() {
             return None;
         }
@@ -993,6 +989,9 @@ impl MaximaWeights {
         )
     }
 }
+
+/// A check's limit with its note, or the check itself when the catalog lacks the figures.
+type LimitOrMissing = Result<(f64, &'static str), Check>;
 
 /// The catalog fields the torque–speed envelope needs.
 const ENVELOPE_FIELDS: &str = "nominal_voltage_V with stall_torque_Nm (or peak_torque_Nm) and no_load_speed_radps, or torque_constant_Nm_per_A and terminal_resistance_ohm";
@@ -1203,73 +1202,64 @@ pub(crate) fn motor_checks(
     // already settled (their figures are then NaN in the returned side), or when their bounds
     // settle every check that needs them for this sink.
     if !sink.settled() {
-        let env_w = env.map(|(t, w, _)| (t, w));
+        // Each check's limit (with its note), or the check it is without the figures.
         let stall_limit = m.stall_torque_nm.map(|t| s.stall_torque_fraction * t);
-        let peak_limit = match (stall_limit, m.peak_torque_nm) {
-            (Some(a), Some(b)) => Some((a.min(b), "")),
-            (Some(a), None) => Some((a, "")),
-            (None, Some(b)) => Some((b, "no stall torque: against the rated peak torque")),
-            (None, None) => None,
-        };
-        let current_limit = m
-            .torque_constant_nm_per_a
-            .map(|kt| s.driver_current_limit_a * kt);
-        let envelope_limit = env.map(|(_, _, note)| (1.0, note));
-        let bounded = p
-            .maxima_bounds(n, eta, j_total, env_w)
-            .and_then(|(peak, envelope)| {
-                Some([
-                    peak_limit.map_or(Some(None), |(l, _)| {
-                        BoundedCheck::upper(MotorPeakTorque, peak, l).map(Some)
-                    })?,
-                    current_limit.map_or(Some(None), |l| {
-                        BoundedCheck::upper(DriverCurrentLimit, peak, l).map(Some)
-                    })?,
-                    envelope_limit.map_or(Some(None), |(l, _)| {
-                        BoundedCheck::upper(TorqueSpeedEnvelope, envelope, l).map(Some)
-                    })?,
-                ])
+        let limits: [(CheckId, LimitOrMissing); 3] = [
+            (
+                MotorPeakTorque,
+                match (stall_limit, m.peak_torque_nm) {
+                    (Some(a), Some(b)) => Ok((a.min(b), "")),
+                    (Some(a), None) => Ok((a, "")),
+                    (None, Some(b)) => Ok((b, "no stall torque: against the rated peak torque")),
+                    (None, None) => Err(missing(
+                        MotorPeakTorque,
+                        "stall_torque_Nm or peak_torque_Nm",
+                        true,
+                    )),
+                },
+            ),
+            (
+                DriverCurrentLimit,
+                m.torque_constant_nm_per_a
+                    .map(|kt| (s.driver_current_limit_a * kt, ""))
+                    .ok_or_else(|| missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false)),
+            ),
+            (
+                TorqueSpeedEnvelope,
+                env.map(|(_, _, note)| (1.0, note))
+                    .ok_or_else(|| missing(TorqueSpeedEnvelope, ENVELOPE_FIELDS, true)),
+            ),
+        ];
+        // The envelope's figure for its check, the peak torque's for the other two.
+        fn figure_of<T>(id: CheckId, peak: T, envelope: T) -> T {
+            if id == CheckId::TorqueSpeedEnvelope {
+                envelope
+            } else {
+                peak
+            }
+        }
+        let weights = MaximaWeights::new(n, eta, j_total, env.map(|(t, w, _)| (t, w)));
+        // Every check with a limit settled by the bounds (a check without one needs no value).
+        let bounded = p.maxima_bounds(&weights).and_then(|(peak, envelope)| {
+            let [a, b, c] = limits.map(|(id, limit)| match limit {
+                Ok((l, _)) => BoundedCheck::upper(id, figure_of(id, peak, envelope), l).map(Some),
+                Err(_) => Some(None),
             });
+            Some([a?, b?, c?])
+        });
         let settled_by_bounds = bounded.is_some_and(|b| sink.put_bounded(&b));
-        if settled_by_bounds {
-            // The checks without a limit need no value: put as the pass would.
-            if peak_limit.is_none() {
-                sink.put(missing(
-                    MotorPeakTorque,
-                    "stall_torque_Nm or peak_torque_Nm",
-                    true,
-                ));
-            }
-            if current_limit.is_none() {
-                sink.put(missing(
-                    DriverCurrentLimit,
-                    "torque_constant_Nm_per_A",
-                    false,
-                ));
-            }
-            if envelope_limit.is_none() {
-                sink.put(missing(TorqueSpeedEnvelope, ENVELOPE_FIELDS, true));
-            }
-        } else {
-            (side.peak_torque_nm, side.envelope) = p.maxima(n, eta, j_total, env_w);
-            sink.put(match peak_limit {
-                Some((limit, note)) => Check {
+        if !settled_by_bounds {
+            (side.peak_torque_nm, side.envelope) = p.maxima(&weights, env.is_some());
+        }
+        for (id, limit) in limits {
+            match limit {
+                Err(without_figures) => sink.put(without_figures),
+                Ok((limit, note)) if !settled_by_bounds => sink.put(Check {
                     note,
-                    ..upper(MotorPeakTorque, side.peak_torque_nm, limit)
-                },
-                None => missing(MotorPeakTorque, "stall_torque_Nm or peak_torque_Nm", true),
-            });
-            sink.put(match current_limit {
-                Some(limit) => upper(DriverCurrentLimit, side.peak_torque_nm, limit),
-                None => missing(DriverCurrentLimit, "torque_constant_Nm_per_A", false),
-            });
-            sink.put(match envelope_limit {
-                Some((limit, note)) => Check {
-                    note,
-                    ..upper(TorqueSpeedEnvelope, side.envelope, limit)
-                },
-                None => missing(TorqueSpeedEnvelope, ENVELOPE_FIELDS, true),
-            });
+                    ..upper(id, figure_of(id, side.peak_torque_nm, side.envelope), limit)
+                }),
+                Ok(_) => {}
+            }
         }
     }
     (side, reflected)
@@ -1704,8 +1694,9 @@ mod tests {
             assert!(close(side.hold_torque_nm, 7.0 / (ratio * eta)));
             // The bounds that let a lean sink skip the pass hold for the computed maxima (the
             // same floating-point values, not within a tolerance), and are not vacuous.
-            let ((peak_low, peak_high), (env_low, env_high)) =
-                d.maxima_bounds(ratio, eta, j, env).unwrap();
+            let ((peak_low, peak_high), (env_low, env_high)) = d
+                .maxima_bounds(&MaximaWeights::new(ratio, eta, j, env))
+                .unwrap();
             // Not vacuous on this demand: low ≥ 0.44·peak, high ≤ 1.04·peak (envelope: 0.51, 1.25).
             let within = |low: f64, x: f64, high: f64, below: f64, above: f64| {
                 low <= x && x <= high && low >= below * x && high <= above * x

@@ -35,6 +35,26 @@ impl Default for RatioStudyOptions {
     }
 }
 
+impl RatioStudyOptions {
+    /// The range actually studied (ratios below 10⁻³ raised to it, the top at least the bottom)
+    /// and the number of grid points (at least two).
+    fn span(&self) -> (f64, f64, usize) {
+        let lo = self.min_ratio.max(1e-3);
+        (lo, self.max_ratio.max(lo), self.points.max(2))
+    }
+
+    /// The `k`-th ratio of the log-spaced grid, lo·(hi/lo)^(k/(points − 1)).
+    pub fn grid_ratio(&self, k: usize) -> f64 {
+        let (lo, hi, points) = self.span();
+        lo * (hi / lo).powf(k as f64 / (points - 1) as f64)
+    }
+
+    /// The number of grid points.
+    pub fn grid_points(&self) -> usize {
+        self.span().2
+    }
+}
+
 /// The study of one motor at one joint.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RatioStudy {
@@ -141,22 +161,11 @@ pub fn ratio_study(
     s: &Settings,
     o: &RatioStudyOptions,
 ) -> RatioStudy {
-    let (lo, hi) = (
-        o.min_ratio.max(1e-3),
-        o.max_ratio.max(o.min_ratio.max(1e-3)),
-    );
-    let points = o.points.max(2);
+    let (_, _, points) = o.span();
     // The log-spaced grid, each point computed when visited (the searches visit few).
-    let grid = |k: usize| lo * (hi / lo).powf(k as f64 / (points - 1) as f64);
-    // Closed-form optimum of the RMS motor torque.
-    let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
+    let grid = |k: usize| o.grid_ratio(k);
+    let optimum = rms_optimal_ratio(p, motor, s, o);
     let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
-    let optimum = if j > 0.0 && a2 > 0.0 {
-        ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()
-    } else {
-        hi
-    }
-    .clamp(lo, hi);
     // The RMS torque is smallest at `optimum` only for a nonnegative inertia (J < 0, no
     // physical motor, would put it elsewhere): otherwise the shortcut below is not taken.
     let mut at_optimum = (
@@ -234,6 +243,25 @@ pub fn ratio_study(
     }
 }
 
+/// The ratio minimising the RMS motor torque within the range, in closed form: N* =
+/// (⟨c²⟩/⟨q̈²⟩)^¼/√J (the top of the range without rotor inertia or acceleration).
+fn rms_optimal_ratio(
+    p: &MotorDemand,
+    motor: &MotorSpec,
+    s: &Settings,
+    o: &RatioStudyOptions,
+) -> f64 {
+    let (lo, hi, _) = o.span();
+    let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
+    let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
+    if j > 0.0 && a2 > 0.0 {
+        ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()
+    } else {
+        hi
+    }
+    .clamp(lo, hi)
+}
+
 /// A band edge between a passing ratio `good` and a failing neighbour `bad`, by bisection in
 /// log N: 26 halvings leave ln(N_{k+1}/N_k)/2²⁶ ≈ 7.5·10⁻¹⁰ (relative) on the default grid.
 fn refine_edge(
@@ -283,14 +311,8 @@ mod tests {
         s: &Settings,
         o: &RatioStudyOptions,
     ) -> RatioStudy {
-        let (lo, hi) = (
-            o.min_ratio.max(1e-3),
-            o.max_ratio.max(o.min_ratio.max(1e-3)),
-        );
-        let points = o.points.max(2);
-        let grid: Vec<f64> = (0..points)
-            .map(|k| lo * (hi / lo).powf(k as f64 / (points - 1) as f64))
-            .collect();
+        let points = o.grid_points();
+        let grid: Vec<f64> = (0..points).map(|k| o.grid_ratio(k)).collect();
         let passes_at = |k: usize| motor_passes(p, motor, grid[k], s);
         let failing_at = |k: usize| motor_pass(p, motor, grid[k], s).1;
         let refine = |good: f64, bad: f64| refine_edge(p, motor, s, good, bad);
@@ -311,14 +333,7 @@ mod tests {
             }
             None => (None, failing_at(points - 1), None),
         };
-        let (w, c2, a2) = p.ratio_moments(s.default_gear_efficiency);
-        let j = motor.rotor_inertia_kgm2.unwrap_or(0.0);
-        let optimum = if j > 0.0 && a2 > 0.0 {
-            ((c2 / w) / (a2 / w)).powf(0.25) / j.sqrt()
-        } else {
-            hi
-        }
-        .clamp(lo, hi);
+        let optimum = rms_optimal_ratio(p, motor, s, o);
         let (ok, _, rms) = motor_pass(p, motor, optimum, s);
         RatioStudy {
             motor: motor.key.clone(),
