@@ -12,6 +12,7 @@ use crate::error::CliError;
 use crate::report::{Cell, Report, Staged};
 use clap::{Args, Subcommand};
 use exoforge_study::core::control::config::{ExperimentRun, Scenario};
+use exoforge_study::core::control::fit::PARAMETERS;
 use exoforge_study::core::control::ident::BandwidthResult;
 use exoforge_study::core::control::metrics::{GravityResidual, JointMetrics};
 use exoforge_study::core::control::sim::CHANNELS;
@@ -148,17 +149,24 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
             &fitted.targets_source
         }
     ));
+    let names: Vec<&str> = PARAMETERS.iter().map(|(name, ..)| *name).collect();
     report.note(format!(
-        "Nelder–Mead over ln(delay_s, valve_full_scale_V, valve_rated_flow_m3_per_s, valve_overlap): {} evaluations (PRBS order {}, 2 periods), cost {:.4}; verified with the file's PRBS (order {}, {} periods)",
+        "Nelder–Mead over ln({}): {} evaluations (PRBS order {}, 2 periods), cost {:.4}; verified with the file's PRBS (order {}, {} periods)",
+        names.join(", "),
         result.evaluations,
         fitted.search.order,
         result.cost,
         fitted.verification.order,
         fitted.verification.periods
     ));
+    let fitted_values: Vec<String> = names
+        .iter()
+        .zip(p.values())
+        .map(|(name, value)| format!("{name} = {value:.5e}"))
+        .collect();
     report.note(format!(
-        "fitted, for [actuator.{actuator}]: delay_s = {:.5}, valve_full_scale_V = {:.4}, valve_rated_flow_m3_per_s = {:.4e}, valve_overlap = {:.4}; torque_controller.estimated_delay_s = {:.5}",
-        p.delay_s, p.valve_full_scale_v, p.valve_rated_flow_m3_per_s, p.valve_overlap, p.delay_s
+        "fitted, for [actuator.{actuator}]: {}",
+        fitted_values.join(", ")
     ));
     report.metadata.insert("parameters".into(), json!(p));
     report.metadata.insert("cost".into(), json!(result.cost));

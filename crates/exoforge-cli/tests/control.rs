@@ -102,8 +102,9 @@ fn simulate_metrics_of_the_upper_limb_example_sit_next_to_the_paper() {
     let tracking = &rows[1];
     assert_eq!(tracking["metric"], "tracking_error_mrad");
     assert_eq!(tracking["paper_sim_joint1"], 22.0);
+    // Within 30 % of the paper's 3 mrad (docs/control.md §5.2: 2.4 mrad).
     let te = tracking["shoulder_rotation"].as_f64().unwrap();
-    assert!(te > 5.0 && te < 40.0, "{te}");
+    assert!((te / 3.0 - 1.0).abs() < 0.3, "{te}");
     assert_eq!(rows[6]["metric"], "coupling_from_joint");
     // The base-mounted weight support of Fig. 4 is reported with its force.
     let w = &v["metadata"]["weight_support"]["linkage"];

@@ -78,15 +78,15 @@ fn unknown_joint_actuator_and_key_names_are_refused_with_the_known_ones() {
     );
     // Unknown keys, and keys of another actuator kind.
     let t = text("control_limpact_upper_limb.toml").replacen(
-        "\ndelay_s = 0.00123 ",
+        "\ndelay_s = 0.000635 ",
         "\ndelay_ms = 1.17 ",
         1,
     );
     let msg = toml::from_str::<ControlConfig>(&t).unwrap_err().to_string();
     assert!(msg.contains("delay_ms"), "{msg}");
     let t = text("control_limpact_upper_limb.toml").replacen(
-        "\ndelay_s = 0.00123 ",
-        "\ngear_ratio = 100\ndelay_s = 0.00123 ",
+        "\ndelay_s = 0.000635 ",
+        "\ngear_ratio = 100\ndelay_s = 0.000635 ",
         1,
     );
     let msg = toml::from_str::<ControlConfig>(&t)
@@ -113,18 +113,15 @@ fn unknown_joint_actuator_and_key_names_are_refused_with_the_known_ones() {
 fn bundled_upper_limb_example_runs_slow_and_fast_cycloids_with_table_v_metrics() {
     // Table V's "Sim" condition: no arm, no added mass or damping, the plant fitted to
     // Table III; both runs complete without a safety stop (the no-arm model with the 12 ms
-    // dead time tripped at 8.6 s).
+    // dead time tripped at 8.6 s). Within 30 % of the paper: slow J2–J4, fast J2 and J4; J1
+    // (both) and J3 (fast) track better than the paper's model (docs/control.md §5.2).
+    let within_30_pct = [[false, true, true, true], [false, true, false, true]];
     let scenario = config("control_limpact_upper_limb.toml")
         .build(false)
         .unwrap();
     for (i, name, tracking_mrad, paper) in [
-        (0, "slow", [14.5, 20.1, 13.9, 53.1], [22.0, 10.0, 3.0, 3.0]),
-        (
-            1,
-            "fast",
-            [22.9, 54.0, 21.3, 73.3],
-            [33.0, 56.0, 20.0, 22.0],
-        ),
+        (0, "slow", [10.0, 10.1, 2.40, 3.25], [22.0, 10.0, 3.0, 3.0]),
+        (1, "fast", [18.5, 42.8, 9.0, 18.9], [33.0, 56.0, 20.0, 22.0]),
     ] {
         let run = scenario.run_experiment(i, 1).unwrap();
         assert_eq!(run.name, name);
@@ -145,6 +142,13 @@ fn bundled_upper_limb_example_runs_slow_and_fast_cycloids_with_table_v_metrics()
             let got = 1e3 * m.tracking_error_rad;
             let p = paper[run.metrics.iter().position(|x| x.joint == m.joint).unwrap()];
             println!("    paper Sim {p} mrad: {:+.0} %", 100.0 * (got / p - 1.0));
+            let j = run.metrics.iter().position(|x| x.joint == m.joint).unwrap();
+            assert_eq!(
+                (got / p - 1.0).abs() < 0.3,
+                within_30_pct[i][j],
+                "{name} {}",
+                m.joint
+            );
             assert!(
                 (got - want).abs() < 0.1 * want,
                 "{name} {}: {got} vs {want}",

@@ -2,8 +2,8 @@
 //! experiment: its automatic steps (one 4 ms multibody step per four controller samples,
 //! 0.5 ms actuator sub-steps) against a reference with a quarter of the multibody step (1 ms,
 //! one per sample) and half the actuator sub-step (0.25 ms), which is itself converged
-//! (against 0.25 ms / 0.125 ms: tracking errors within 0.01 mrad, coupling errors within
-//! 0.4 mrad).
+//! (against 0.25 ms / 0.125 ms: tracking errors within 0.01 µrad, coupling errors within
+//! 0.001 µrad, slow and fast).
 //!
 //! The sensors are ideal here: with the 80 000-count encoders every perturbation of the
 //! trajectory, even rounding, can flip an encoder count, and the metrics of two runs differ by
@@ -72,22 +72,23 @@ fn automatic_steps_agree_with_a_finer_reference() {
         }
     }
     eprintln!(
-        "worst: tracking {:.3} mrad, overshoot {overshoot:.3} %-points, coupling {:.2} mrad",
-        1e3 * tracking,
-        1e3 * coupling
+        "worst: tracking {:.2} µrad, overshoot {overshoot:.5} %-points, coupling {:.2} µrad",
+        1e6 * tracking,
+        1e6 * coupling
     );
-    // Measured: 0.16 mrad (the elbow, 52.87 vs 52.71), 0.04 %-points, 6.4 mrad (the elbow's
-    // ringing after the flexion move, 87.2 vs 93.6 mrad; ≤ 0.9 mrad elsewhere). Almost all of
-    // it is the 0.5 ms actuator sub-step (|λ|h ≈ 1): with the 4 ms step and 0.25 ms sub-steps
-    // the elbow's tracking error is 52.69 mrad and its coupling 94.6 mrad. (The previous
-    // scheme, 2 ms RK4 steps with the actuators on a quadratic path: 0.35 mrad, 0.07, 7.95.)
+    // Measured: 0.24 µrad (the rotation joint), 0.00000 %-points, 0.05 µrad. (With the
+    // valve overlap of the earlier fit the joints hunted in a limit cycle and the same
+    // comparison differed by 0.16 mrad and 6.4 mrad: docs/control.md §1.)
     assert!(
-        tracking < 0.6e-3,
+        tracking < 2e-6,
         "tracking error differs by {tracking:e} rad"
     );
-    assert!(overshoot < 0.2, "overshoot differs by {overshoot} %-points");
     assert!(
-        coupling < 10e-3,
+        overshoot < 1e-3,
+        "overshoot differs by {overshoot} %-points"
+    );
+    assert!(
+        coupling < 2e-6,
         "coupling error differs by {coupling:e} rad"
     );
 }

@@ -193,14 +193,14 @@ fn zero_impedance_with_gravity_compensation_stays_where_it_is_put() {
     // K = D = 0, τ_ref = G_r(q): with ideal sensors the loaded pose is an exact equilibrium.
     let (ideal, g) = zero_impedance_drift(false);
     // With the 80 000-count encoders the torque reading is good to half a count of
-    // 175 N·m/rad × 2π/80 000 = 13.7 mN·m; nothing holds the position, so it creeps (23 mrad
-    // in 5 s with the fitted valve overlap, in which the integral torque loop hunts; 4.5 mrad
-    // without it).
+    // 175 N·m/rad × 2π/80 000 = 13.7 mN·m; nothing holds the position, so it creeps (13 mrad
+    // in 5 s; 23 mrad with the first fit's valve overlap, in which the integral torque loop
+    // hunted).
     let (encoders, _) = zero_impedance_drift(true);
     println!("gravity torques {g:.3?} N·m; drift after 5 s: {ideal:.3e} rad (ideal sensors), {encoders:.3e} rad (encoders)");
     assert!(g[0].abs() > 5.0, "the pose is loaded: {g:?}");
     assert!(ideal < 1e-9, "drift {ideal} rad");
-    assert!(encoders < 3e-2, "drift {encoders} rad");
+    assert!(encoders < 2e-2, "drift {encoders} rad");
     // Without compensation the same start falls.
     let mut cfg = example();
     cfg.control.mode = Mode::ZeroImpedance;

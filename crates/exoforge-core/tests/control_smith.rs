@@ -95,6 +95,7 @@ fn linear_hydraulic(delay_s: f64) -> Actuator {
                 bulk_modulus_pa: 5e8,
                 volume_m3: 4e-4,
                 leakage_m3_per_s_per_pa: 1e-12,
+                line_pressure_drop_pa: 0.0,
             },
         },
         delay_s,

@@ -1,10 +1,12 @@
 //! Table III (Otten et al. 2015): the bundled example's plant, identified by `exoforge control
 //! fit`, on the fixed-output PRBS bench at every amplitude. The acceptance target is 15 % of
-//! the paper for both bandwidth definitions; the fitted model reaches it for the values marked
-//! below and the test pins the values it reaches (docs/control.md explains the rest).
+//! the paper for both bandwidth definitions; the fitted model reaches it at 5–20 N·m (eight of
+//! ten values), not at 1 N·m, which the paper measured at a coherence below 0.4 and the fit
+//! weighs accordingly (docs/control.md §5.1). The test pins the values reached.
 
 use exoforge_core::control::config::ControlConfig;
 use exoforge_core::control::fit::{bandwidths, cost};
+use exoforge_core::control::ident::BandwidthResult;
 
 #[test]
 fn fitted_plant_reproduces_table_iii_where_documented() {
@@ -20,11 +22,11 @@ fn fitted_plant_reproduces_table_iii_where_documented() {
     // (−3 dB, −90°) reached by the fitted model (Hz), and whether each is within 15 % of the
     // paper.
     let reached = [
-        ((51.9, true), (50.8, false)),
-        ((101.7, false), (53.3, false)),
-        ((104.4, false), (54.8, true)),
-        ((105.1, true), (55.9, true)),
-        ((105.3, false), (56.8, true)),
+        ((131.9, false), (65.2, false)),
+        ((127.7, true), (65.1, true)),
+        ((117.7, true), (63.6, true)),
+        ((103.6, true), (60.7, true)),
+        ((82.4, true), (58.2, true)),
     ];
     for ((t, r), ((f3, ok3), (f90, ok90))) in targets.iter().zip(&results).zip(reached) {
         let g3 = r.bandwidth_3db_hz.unwrap();
@@ -42,9 +44,31 @@ fn fitted_plant_reproduces_table_iii_where_documented() {
         assert_eq!((g3 / t.bandwidth_3db_hz - 1.0).abs() < 0.15, ok3);
         assert_eq!((g90 / t.bandwidth_90deg_hz - 1.0).abs() < 0.15, ok90);
     }
+    // The mechanism of the amplitude dependence: the lines' turbulent loss limits the flow
+    // gradually, so the −3 dB bandwidth falls from 5 to 20 N·m. Without it the bandwidth is
+    // flat up to 15 N·m (within 1 %) and collapses at 20 N·m, where the valve's rated flow
+    // saturates on every PRBS edge (the low-frequency gain drops below −3 dB).
+    let c = cost(&results, targets);
+    let mut lossless = cfg.clone();
+    lossless
+        .actuators
+        .get_mut("limpact_motor")
+        .unwrap()
+        .line_pressure_drop_pa = Some(0.0);
+    let flat = bandwidths(&lossless, targets, &settings).unwrap();
+    let f3 = |r: &[BandwidthResult]| -> Vec<f64> {
+        r.iter()
+            .map(|b| b.bandwidth_3db_hz.unwrap_or(0.0))
+            .collect()
+    };
+    let (fitted, flat) = (f3(&results), f3(&flat));
+    println!("−3 dB with the loss {fitted:.1?} Hz, without {flat:.1?} Hz");
+    assert!(fitted[1..].windows(2).all(|w| w[1] < w[0]));
+    assert!(fitted[4] < 0.75 * fitted[2]);
+    assert!(flat[1..4].iter().all(|f| (f / flat[2] - 1.0).abs() < 0.01));
+    assert!(flat[4] < 10.0);
     // The 12 ms pure dead time the paper quotes caps −90° near 1/(4 t_d) ≈ 21 Hz: the fit's
     // cost is far higher with it.
-    let c = cost(&results, targets);
     let mut hoses = cfg.clone();
     let a = hoses.actuators.get_mut("limpact_motor").unwrap();
     a.delay_s = 0.012;

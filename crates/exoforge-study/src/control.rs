@@ -279,13 +279,9 @@ pub fn fit_plant(
     }
     let joint = &scenario.simulator.joints()[plan.joint].name;
     let actuator = config.joints[joint].actuator.clone();
-    let a = &config.actuators[&actuator];
-    let start = PlantParameters {
-        delay_s: a.delay_s,
-        valve_full_scale_v: a.valve_full_scale_v.unwrap_or(10.0),
-        valve_rated_flow_m3_per_s: a.valve_rated_flow_m3_per_s.unwrap_or(1e-4),
-        valve_overlap: a.valve_overlap.unwrap_or(0.0),
-    };
+    let start = PlantParameters::from_config(&config, &actuator).ok_or_else(|| {
+        StudyError::input(format!("{}: no actuator '{actuator}'", path.display()))
+    })?;
     let search = PrbsSettings {
         order: prbs_order,
         periods: 2,

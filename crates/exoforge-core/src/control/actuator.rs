@@ -82,6 +82,32 @@ pub enum Orifice {
     Linear,
 }
 
+/// Load flow over the rated flow, Q/Q_r, of a valve at metering opening o (−1…1) feeding the
+/// motor through lines with a turbulent pressure loss, p̄ = p/p_s the load pressure and
+/// λ = Δp_r/p_s the lines' loss at rated flow over the supply pressure.
+///
+/// Square-root orifice (Merritt 1967 §5.2) with the loss in series: Q = Q_r o √((p_s −
+/// sgn(o)(p + Δp_r Q²/Q_r²))/p_s), solved for Q:
+/// Q/Q_r = o √((1 − sgn(o) p̄)/(1 + λ o²)) (0 when p̄ reaches the supply side).
+/// Linear orifice: Q/Q_r = o/√(1 + λ o²), the same loss about p = 0. The loss leaves the
+/// small-signal gain at null unchanged and limits the flow gradually: at full opening the flow
+/// is Q_r/√(1 + λ) — the hoses' resistance, not the valve, sets the largest torque rates.
+#[inline(always)]
+pub fn flow_fraction(orifice: Orifice, opening: f64, p_over_supply: f64, line_loss: f64) -> f64 {
+    let flow = match orifice {
+        Orifice::Linear => opening,
+        Orifice::SquareRoot => {
+            let drop = 1.0 - opening.signum() * p_over_supply;
+            opening * drop.max(0.0).sqrt()
+        }
+    };
+    if line_loss > 0.0 {
+        flow / (1.0 + line_loss * opening * opening).sqrt()
+    } else {
+        flow
+    }
+}
+
 /// Hydraulic rotary motor with servo valve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hydraulic {
@@ -109,6 +135,9 @@ pub struct Hydraulic {
     pub volume_m3: f64,
     /// Cross-port leakage coefficient C_L (m³/s/Pa).
     pub leakage_m3_per_s_per_pa: f64,
+    /// Pressure lost in the lines between valve and motor at the rated flow, Δp_r (Pa): the
+    /// hoses' turbulent resistance, Δp_line = Δp_r (Q/Q_r)² ([`flow_fraction`]).
+    pub line_pressure_drop_pa: f64,
 }
 
 impl Hydraulic {
@@ -136,6 +165,17 @@ impl Hydraulic {
     /// Hydraulic stiffness of the blocked motor 4βD²/V (N·m/rad).
     pub fn hydraulic_stiffness_nm_per_rad(&self) -> f64 {
         4.0 * self.bulk_modulus_pa * self.displacement_m3_per_rad.powi(2) / self.volume_m3
+    }
+
+    /// Load flow over the rated flow, Q/Q_r, at metering opening `opening` and load pressure `p`
+    /// ([`flow_fraction`] with this valve's constants).
+    pub fn flow_fraction(&self, opening: f64, p: f64) -> f64 {
+        flow_fraction(
+            self.orifice,
+            opening,
+            p / self.supply_pressure_pa,
+            self.line_pressure_drop_pa / self.supply_pressure_pa,
+        )
     }
 
     /// Peak motor torque D·p_max (N·m).
@@ -228,6 +268,8 @@ struct Coefficients {
     kp: f64,
     /// 1/p_s.
     inv_supply: f64,
+    /// Δp_r/p_s (the lines' loss, [`flow_fraction`]).
+    line_loss: f64,
     /// 1/J_m.
     inv_inertia: f64,
     /// 1/ω_s.
@@ -262,6 +304,7 @@ impl Actuator {
                 c.inv_full_scale = 1.0 / h.command_full_scale_v;
                 c.kp = 4.0 * h.bulk_modulus_pa / h.volume_m3;
                 c.inv_supply = 1.0 / h.supply_pressure_pa;
+                c.line_loss = h.line_pressure_drop_pa / h.supply_pressure_pa;
                 c.inv_inertia = 1.0 / motor_inertia_kgm2;
                 c.kq = c.kp * h.rated_flow_m3_per_s;
                 c.kd = c.kp * h.displacement_m3_per_rad;
@@ -418,13 +461,7 @@ impl Actuator {
             xv.abs()
         };
         let open = open.copysign(xv);
-        let flow = match h.orifice {
-            Orifice::Linear => open,
-            Orifice::SquareRoot => {
-                let drop = 1.0 - open.signum() * p * c.inv_supply;
-                open * drop.max(0.0).sqrt()
-            }
-        };
+        let flow = flow_fraction(h.orifice, open, p * c.inv_supply, c.line_loss);
         let omega = if seized { 0.0 } else { omega };
         let mut pd = c.kq * flow - c.kd * omega - c.kl * p;
         if (p >= h.max_pressure_pa && pd > 0.0) || (p <= -h.max_pressure_pa && pd < 0.0) {
@@ -533,18 +570,20 @@ impl Actuator {
                 }
                 // Leakage flow C_L p must come through the valve.
                 let need = h.leakage_m3_per_s_per_pa * p / h.rated_flow_m3_per_s;
-                let open = match h.orifice {
-                    Orifice::Linear => need,
-                    Orifice::SquareRoot => {
-                        // x √(1 − sgn(x) p/p_s) = need, solved by fixed-point iteration.
-                        let mut x = need;
-                        for _ in 0..50 {
-                            let drop = (1.0 - x.signum() * p / h.supply_pressure_pa).max(1e-9);
-                            x = need / drop.sqrt();
-                        }
-                        x
+                // flow_fraction(x, p) = x·g(x) = need, solved by the fixed-point iteration
+                // x = need/g(x); no flow against the supply pressure: not holdable.
+                let mut open = need;
+                for _ in 0..50 {
+                    if open == 0.0 {
+                        break;
                     }
-                };
+                    let flow = h.flow_fraction(open, p);
+                    if flow == 0.0 {
+                        open = f64::INFINITY;
+                        break;
+                    }
+                    open = need * open / flow;
+                }
                 if open.abs() > 1.0 {
                     return Err(format!(
                         "holding {torque:.3} N·m against the leakage needs more than the valve's rated flow"

@@ -312,6 +312,10 @@ pub struct ActuatorConfig {
     /// Leakage coefficient (m³/s per Pa), 0–1e-9; default 0.
     #[serde(rename = "leakage_m3_per_s_per_Pa")]
     pub leakage_m3_per_s_per_pa: Option<f64>,
+    /// Pressure lost in the lines between valve and motor at the rated flow (Pa), turbulent
+    /// (∝ Q²), 0–1e9; default 0.
+    #[serde(rename = "line_pressure_drop_at_rated_flow_Pa")]
+    pub line_pressure_drop_pa: Option<f64>,
     // Electric.
     /// Gearbox ratio n, 1–1000; required for electric kinds.
     pub gear_ratio: Option<f64>,
@@ -791,6 +795,10 @@ fn unused_keys(a: &ActuatorConfig) -> Vec<&'static str> {
             "leakage_m3_per_s_per_Pa",
             a.leakage_m3_per_s_per_pa.is_some(),
         ),
+        (
+            "line_pressure_drop_at_rated_flow_Pa",
+            a.line_pressure_drop_pa.is_some(),
+        ),
     ];
     let electric = [
         ("gear_ratio", a.gear_ratio.is_some()),
@@ -1012,6 +1020,13 @@ impl ActuatorConfig {
                             0.0,
                             0.0,
                             1e-9,
+                        )?,
+                        line_pressure_drop_pa: opt(
+                            "line_pressure_drop_at_rated_flow_Pa",
+                            self.line_pressure_drop_pa,
+                            0.0,
+                            0.0,
+                            1e9,
                         )?,
                     },
                 }

@@ -1,11 +1,12 @@
 //! Identification of the hydraulic torque-loop plant against measured bandwidths (Otten et al.
-//! 2015, Table III): the effective dead time t_d (the Smith predictor's t̂_d follows it), the
-//! valve's flow gain Q_r/U_fs and its saturation Q_r, and the spool overlap δ are chosen so that
+//! 2015, Table III): the effective dead time t_d and the Smith predictor's t̂_d, the gain of the
+//! predictor's model, the valve's flow gain Q_r/U_fs and its rated flow Q_r, the spool overlap
+//! δ (small amplitudes) and the lines' turbulent loss Δp_r (large amplitudes) are chosen so that
 //! the simulated fixed-output PRBS experiment reproduces, at every amplitude, the −3 dB and the
 //! −90° bandwidths.
 //!
-//! Cost: Σ_amplitudes [ln(f₋₃/f₋₃*)² + ln(f₋₉₀/f₋₉₀*)²] (relative errors, both definitions
-//! weighted alike; a bandwidth not reached costs ln(4)²). Minimised by Nelder–Mead (Nelder &
+//! Cost: Σ_amplitudes w [ln(f₋₃/f₋₃*)² + ln(f₋₉₀/f₋₉₀*)²] (relative errors, both definitions
+//! weighted alike, w the row's weight; a bandwidth not reached costs ln(4)²). Minimised by Nelder–Mead (Nelder &
 //! Mead 1965; the standard coefficients 1, 2, ½, ½) in the logarithms of the parameters, each
 //! clamped to its configuration range; deterministic (same start, same result).
 
@@ -26,48 +27,134 @@ pub struct BandwidthTarget {
     /// Measured −90° bandwidth (Hz).
     #[serde(rename = "bandwidth_90deg_Hz")]
     pub bandwidth_90deg_hz: f64,
+    /// Weight of the row's two terms in the cost, 0–1000 (default 1): the inverse variance of
+    /// the measured values, relative to the other rows. A frequency-response estimate from n_d
+    /// averages has a relative random error √(1 − γ²)/(|γ|√(2n_d)) in gain and that many
+    /// radians in phase (Bendat & Piersol 2010, eqs. 9.52–9.53), so a row measured at
+    /// coherence γ² weighs γ²/(1 − γ²) against the others'.
+    #[serde(default = "unit_weight")]
+    pub weight: f64,
 }
 
-/// The fitted plant parameters.
+fn unit_weight() -> f64 {
+    1.0
+}
+
+impl BandwidthTarget {
+    /// Checks the row: a positive amplitude and bandwidths, a weight in 0–1000.
+    pub fn validate(&self, row: usize) -> Result<(), ControlError> {
+        let key = |name: &str| format!("fit.targets[{row}].{name}");
+        for (name, value, hi) in [
+            ("amplitude_Nm", self.amplitude_nm, 1e4),
+            ("bandwidth_3dB_Hz", self.bandwidth_3db_hz, 1e5),
+            ("bandwidth_90deg_Hz", self.bandwidth_90deg_hz, 1e5),
+        ] {
+            if !(value > 0.0 && value <= hi) {
+                return Err(ControlError::invalid(
+                    key(name),
+                    value,
+                    format!("> 0 and ≤ {hi}"),
+                ));
+            }
+        }
+        if !(0.0..=1000.0).contains(&self.weight) {
+            return Err(ControlError::invalid(key("weight"), self.weight, "0–1000"));
+        }
+        Ok(())
+    }
+}
+
+/// The fitted parameters: the plant's, and the two of its Smith predictor's model that the
+/// paper does not print (t̂_d and the model's gain scale).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct PlantParameters {
-    /// Effective dead time t_d = t̂_d (s).
+    /// Effective dead time of the command t_d (s).
     pub delay_s: f64,
+    /// The Smith predictor's dead time t̂_d (s).
+    pub estimated_delay_s: f64,
+    /// Gain of the Smith predictor's model over the linearised plant's ("chosen such that the
+    /// output error is underestimated", §IV-B; no value printed).
+    pub estimated_plant_gain_scale: f64,
     /// U_fs (V): with Q_r it sets the flow gain Q_r/U_fs.
     pub valve_full_scale_v: f64,
-    /// Q_r (m³/s): the flow saturation.
+    /// Q_r (m³/s): the flow at full opening without load or line loss.
     pub valve_rated_flow_m3_per_s: f64,
     /// δ (fraction of the spool stroke).
     pub valve_overlap: f64,
+    /// Δp_r (Pa): the lines' turbulent pressure loss at Q_r.
+    pub line_pressure_drop_pa: f64,
 }
 
-/// Lower and upper bounds of the search (inside the configuration ranges).
-const BOUNDS: [(f64, f64); 4] = [(2e-4, 0.02), (0.05, 20.0), (1e-5, 5e-3), (1e-4, 0.3)];
+/// Number of fitted parameters.
+const N: usize = 7;
+
+/// The parameters' configuration keys and the bounds of the search (inside the configuration
+/// ranges), in the order of [`PlantParameters::values`].
+pub const PARAMETERS: [(&str, f64, f64); N] = [
+    ("delay_s", 2e-4, 0.02),
+    ("torque_controller.estimated_delay_s", 2e-4, 0.02),
+    ("torque_controller.estimated_plant_gain_scale", 0.1, 10.0),
+    ("valve_full_scale_V", 0.05, 20.0),
+    ("valve_rated_flow_m3_per_s", 1e-5, 5e-3),
+    ("valve_overlap", 1e-4, 0.3),
+    ("line_pressure_drop_at_rated_flow_Pa", 1e4, 1e9),
+];
 
 impl PlantParameters {
-    fn to_vec(self) -> [f64; 4] {
+    /// The values in the order of [`PARAMETERS`].
+    pub fn values(&self) -> [f64; N] {
         [
             self.delay_s,
+            self.estimated_delay_s,
+            self.estimated_plant_gain_scale,
             self.valve_full_scale_v,
             self.valve_rated_flow_m3_per_s,
-            self.valve_overlap.max(BOUNDS[3].0),
+            self.valve_overlap,
+            self.line_pressure_drop_pa,
         ]
     }
-    fn from_log(x: &[f64; 4]) -> Self {
-        let v: Vec<f64> = x
-            .iter()
-            .zip(BOUNDS)
-            .map(|(l, (lo, hi))| l.exp().clamp(lo, hi))
-            .collect();
+
+    fn from_values(v: [f64; N]) -> Self {
         Self {
             delay_s: v[0],
-            valve_full_scale_v: v[1],
-            valve_rated_flow_m3_per_s: v[2],
-            valve_overlap: v[3],
+            estimated_delay_s: v[1],
+            estimated_plant_gain_scale: v[2],
+            valve_full_scale_v: v[3],
+            valve_rated_flow_m3_per_s: v[4],
+            valve_overlap: v[5],
+            line_pressure_drop_pa: v[6],
         }
     }
 
-    /// The configuration with these parameters on `actuator` (and its Smith predictor's t̂_d).
+    /// The logarithms of the values, each first clamped into its search bounds.
+    fn to_log(self) -> [f64; N] {
+        let v = self.values();
+        std::array::from_fn(|i| v[i].clamp(PARAMETERS[i].1, PARAMETERS[i].2).ln())
+    }
+
+    fn from_log(x: &[f64; N]) -> Self {
+        Self::from_values(std::array::from_fn(|i| {
+            x[i].exp().clamp(PARAMETERS[i].1, PARAMETERS[i].2)
+        }))
+    }
+
+    /// The values `config` gives `actuator` (the configuration's defaults where it is silent;
+    /// t̂_d defaults to t_d as in the controller). None if there is no such actuator.
+    pub fn from_config(config: &ControlConfig, actuator: &str) -> Option<Self> {
+        let a = config.actuators.get(actuator)?;
+        let tc = a.torque_controller.as_ref();
+        Some(Self {
+            delay_s: a.delay_s,
+            estimated_delay_s: tc.and_then(|t| t.estimated_delay_s).unwrap_or(a.delay_s),
+            estimated_plant_gain_scale: tc.map_or(1.0, |t| t.estimated_plant_gain_scale),
+            valve_full_scale_v: a.valve_full_scale_v.unwrap_or(10.0),
+            valve_rated_flow_m3_per_s: a.valve_rated_flow_m3_per_s.unwrap_or(1e-4),
+            valve_overlap: a.valve_overlap.unwrap_or(0.0),
+            line_pressure_drop_pa: a.line_pressure_drop_pa.unwrap_or(0.0),
+        })
+    }
+
+    /// The configuration with these parameters on `actuator` and its torque controller.
     pub fn apply(&self, config: &ControlConfig, actuator: &str) -> ControlConfig {
         let mut c = config.clone();
         if let Some(a) = c.actuators.get_mut(actuator) {
@@ -75,8 +162,10 @@ impl PlantParameters {
             a.valve_full_scale_v = Some(self.valve_full_scale_v);
             a.valve_rated_flow_m3_per_s = Some(self.valve_rated_flow_m3_per_s);
             a.valve_overlap = Some(self.valve_overlap);
+            a.line_pressure_drop_pa = Some(self.line_pressure_drop_pa);
             if let Some(tc) = &mut a.torque_controller {
-                tc.estimated_delay_s = Some(self.delay_s);
+                tc.estimated_delay_s = Some(self.estimated_delay_s);
+                tc.estimated_plant_gain_scale = self.estimated_plant_gain_scale;
             }
         }
         c
@@ -107,7 +196,7 @@ pub fn bandwidths(
         .collect()
 }
 
-/// The cost of a set of results against the targets.
+/// The cost of a set of results against the targets, each row's terms times its weight.
 pub fn cost(results: &[BandwidthResult], targets: &[BandwidthTarget]) -> f64 {
     let miss = 4f64.ln().powi(2);
     let term = |got: Option<f64>, want: f64| got.map_or(miss, |g| (g / want).ln().powi(2));
@@ -115,8 +204,9 @@ pub fn cost(results: &[BandwidthResult], targets: &[BandwidthTarget]) -> f64 {
         .iter()
         .zip(targets)
         .map(|(r, t)| {
-            term(r.bandwidth_3db_hz, t.bandwidth_3db_hz)
-                + term(r.bandwidth_90deg_hz, t.bandwidth_90deg_hz)
+            t.weight
+                * (term(r.bandwidth_3db_hz, t.bandwidth_3db_hz)
+                    + term(r.bandwidth_90deg_hz, t.bandwidth_90deg_hz))
         })
         .sum()
 }
@@ -151,56 +241,56 @@ pub fn fit(
             "an [actuator.NAME] of the file",
         ));
     }
+    for (row, t) in targets.iter().enumerate() {
+        t.validate(row)?;
+    }
     let evaluations = std::cell::Cell::new(0usize);
-    let f = |x: &[f64; 4]| -> Result<f64, ControlError> {
+    let f = |x: &[f64; N]| -> Result<f64, ControlError> {
         evaluations.set(evaluations.get() + 1);
         let c = PlantParameters::from_log(x).apply(config, actuator);
         Ok(cost(&bandwidths(&c, targets, settings)?, targets))
     };
     // Initial simplex: the start and a 30 % step in each log-parameter.
-    let x0 = start.to_vec().map(f64::ln);
-    let mut simplex: Vec<([f64; 4], f64)> = Vec::with_capacity(5);
+    let x0 = start.to_log();
+    let mut simplex: Vec<([f64; N], f64)> = Vec::with_capacity(N + 1);
     simplex.push((x0, f(&x0)?));
-    for i in 0..4 {
+    for i in 0..N {
         let mut x = x0;
         x[i] += 0.3;
         simplex.push((x, f(&x)?));
     }
     while evaluations.get() < max_evaluations {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        if simplex[4].1 - simplex[0].1 < 1e-6 {
+        if simplex[N].1 - simplex[0].1 < 1e-6 {
             break;
         }
-        let mut centroid = [0.0; 4];
-        for (x, _) in &simplex[..4] {
-            for k in 0..4 {
-                centroid[k] += x[k] / 4.0;
+        let mut centroid = [0.0; N];
+        for (x, _) in &simplex[..N] {
+            for k in 0..N {
+                centroid[k] += x[k] / N as f64;
             }
         }
-        let along = |t: f64| {
-            let mut y = [0.0; 4];
-            for k in 0..4 {
-                y[k] = centroid[k] + t * (simplex[4].0[k] - centroid[k]);
-            }
-            y
+        let worst = simplex[N].0;
+        let along = |t: f64| -> [f64; N] {
+            std::array::from_fn(|k| centroid[k] + t * (worst[k] - centroid[k]))
         };
         let xr = along(-1.0);
         let fr = f(&xr)?;
         if fr < simplex[0].1 {
             let xe = along(-2.0);
             let fe = f(&xe)?;
-            simplex[4] = if fe < fr { (xe, fe) } else { (xr, fr) };
-        } else if fr < simplex[3].1 {
-            simplex[4] = (xr, fr);
+            simplex[N] = if fe < fr { (xe, fe) } else { (xr, fr) };
+        } else if fr < simplex[N - 1].1 {
+            simplex[N] = (xr, fr);
         } else {
-            let xc = if fr < simplex[4].1 {
+            let xc = if fr < simplex[N].1 {
                 along(-0.5)
             } else {
                 along(0.5)
             };
             let fc = f(&xc)?;
-            if fc < fr.min(simplex[4].1) {
-                simplex[4] = (xc, fc);
+            if fc < fr.min(simplex[N].1) {
+                simplex[N] = (xc, fc);
             } else {
                 let best = simplex[0].0;
                 for s in simplex.iter_mut().skip(1) {
