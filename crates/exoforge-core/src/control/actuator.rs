@@ -94,17 +94,15 @@ pub enum Orifice {
 /// is Q_r/√(1 + λ) — the hoses' resistance, not the valve, sets the largest torque rates.
 #[inline(always)]
 pub fn flow_fraction(orifice: Orifice, opening: f64, p_over_supply: f64, line_loss: f64) -> f64 {
-    let flow = match orifice {
+    // One square root: o √(drop/(1 + λo²)).
+    let loss = 1.0 + line_loss * opening * opening;
+    match orifice {
+        Orifice::Linear if line_loss > 0.0 => opening / loss.sqrt(),
         Orifice::Linear => opening,
         Orifice::SquareRoot => {
-            let drop = 1.0 - opening.signum() * p_over_supply;
-            opening * drop.max(0.0).sqrt()
+            let drop = (1.0 - opening.signum() * p_over_supply).max(0.0);
+            opening * if line_loss > 0.0 { (drop / loss).sqrt() } else { drop.sqrt() }
         }
-    };
-    if line_loss > 0.0 {
-        flow / (1.0 + line_loss * opening * opening).sqrt()
-    } else {
-        flow
     }
 }
 
