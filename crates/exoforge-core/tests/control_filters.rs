@@ -136,6 +136,14 @@ fn delay_line_returns_integer_and_interpolated_past_samples() {
     assert_eq!(d.delayed(12.0), 17.0);
     assert_eq!(d.delayed_by(5), 24.0);
     assert!((d.delayed(2.25) - 26.75).abs() < 1e-12);
+    // Requests outside 0–MAX_DELAY_SAMPLES are taken at its ends, not an overflow or a panic.
+    for bad in [f64::INFINITY, 1e300, f64::NAN, -5.0] {
+        let mut d = DelayLine::new(bad, 1.0);
+        d.push(2.0);
+        let oldest = d.delayed(f64::INFINITY);
+        let want = if bad > 0.0 { 1.0 } else { 2.0 };
+        assert_eq!(oldest, want, "{bad}");
+    }
 }
 
 #[test]

@@ -173,3 +173,25 @@ fn noise_lowers_the_coherence() {
     let c = r.mean_coherence_below(500.0);
     assert!(c < 0.9 && c > 0.05, "{c}");
 }
+
+#[test]
+fn prbs_settings_refuse_a_highest_frequency_that_is_not_positive() {
+    let ok = PrbsSettings {
+        order: 8,
+        periods: 1,
+        transient_periods: 0,
+        sample_rate_hz: 1000.0,
+        max_frequency_hz: 500.0,
+    };
+    assert!(ok.validate().is_ok());
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = PrbsSettings {
+            max_frequency_hz: bad,
+            ..ok
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("max_frequency_Hz"), "{e}");
+    }
+}

@@ -101,7 +101,12 @@ pub fn flow_fraction(orifice: Orifice, opening: f64, p_over_supply: f64, line_lo
         Orifice::Linear => opening,
         Orifice::SquareRoot => {
             let drop = (1.0 - opening.signum() * p_over_supply).max(0.0);
-            opening * if line_loss > 0.0 { (drop / loss).sqrt() } else { drop.sqrt() }
+            opening
+                * if line_loss > 0.0 {
+                    (drop / loss).sqrt()
+                } else {
+                    drop.sqrt()
+                }
         }
     }
 }

@@ -380,9 +380,20 @@ pub struct DelayLine {
 }
 
 impl DelayLine {
-    /// A line that can look back up to `max_delay_samples` (≥ 0) samples.
+    /// Longest look-back a line holds (samples); the configuration's delays (≤ 0.1 s) stay far
+    /// below it.
+    pub const MAX_DELAY_SAMPLES: f64 = 1_048_576.0;
+
+    /// A line that can look back up to `max_delay_samples` samples, taken within
+    /// 0–[`DelayLine::MAX_DELAY_SAMPLES`] (a non-finite request as the maximum, a negative or NaN
+    /// one as 0).
     pub fn new(max_delay_samples: f64, initial: f64) -> Self {
-        let len = (max_delay_samples.max(0.0).ceil() as usize) + 2;
+        let d = if max_delay_samples.is_nan() {
+            0.0
+        } else {
+            max_delay_samples.clamp(0.0, Self::MAX_DELAY_SAMPLES)
+        };
+        let len = (d.ceil() as usize) + 2;
         Self {
             buffer: vec![initial; len],
             head: 0,

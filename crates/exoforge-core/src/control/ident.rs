@@ -298,7 +298,8 @@ pub struct PrbsSettings {
 }
 
 impl PrbsSettings {
-    /// Checks the order (2–20), at least one recorded period and a positive sample rate.
+    /// Checks the order (2–20), at least one recorded period, a positive sample rate and a
+    /// positive highest frequency.
     pub fn validate(&self) -> Result<(), IdentError> {
         if !(2..=20).contains(&self.order) {
             return Err(IdentError::Order(self.order));
@@ -315,6 +316,13 @@ impl PrbsSettings {
                 name: "sample_rate_Hz",
                 value: self.sample_rate_hz,
                 allowed: "a positive rate",
+            });
+        }
+        if !(self.max_frequency_hz.is_finite() && self.max_frequency_hz > 0.0) {
+            return Err(IdentError::Parameter {
+                name: "max_frequency_Hz",
+                value: self.max_frequency_hz,
+                allowed: "a positive frequency",
             });
         }
         Ok(())

@@ -170,16 +170,16 @@ impl Motion {
     }
 
     /// Value, velocity and acceleration of an angle or position channel at sample `i`, if the
-    /// channel and its derivatives are present.
+    /// channel and its derivatives are present and `i` is a sample.
     pub fn coordinate(&self, channel: &str, i: usize) -> Option<[f64; 3]> {
         let q = self
             .angles_rad
             .get(channel)
             .or_else(|| self.positions_m.get(channel))?;
         Some([
-            q[i],
-            self.velocities.get(channel)?[i],
-            self.accelerations.get(channel)?[i],
+            *q.get(i)?,
+            *self.velocities.get(channel)?.get(i)?,
+            *self.accelerations.get(channel)?.get(i)?,
         ])
     }
 
@@ -282,6 +282,19 @@ mod tests {
         m.angles_rad
             .insert("hip_flexion_r".into(), vec![0.1, 0.2, 0.3]);
         m
+    }
+
+    #[test]
+    fn coordinate_outside_the_samples_is_none() {
+        let mut m = motion();
+        for map in [&mut m.velocities, &mut m.accelerations] {
+            map.insert("hip_flexion_r".into(), vec![1.0, 2.0, 3.0]);
+        }
+        assert_eq!(m.coordinate("hip_flexion_r", 2), Some([0.3, 3.0, 3.0]));
+        assert_eq!(m.coordinate("hip_flexion_r", 3), None);
+        assert_eq!(m.coordinate("knee_flexion_r", 0), None);
+        m.accelerations.get_mut("hip_flexion_r").unwrap().pop();
+        assert_eq!(m.coordinate("hip_flexion_r", 2), None);
     }
 
     #[test]
