@@ -496,6 +496,13 @@ fn mass_feedback_converges_and_detects_oscillation() {
     assert_eq!(out.iterations.len(), 2);
     assert!(out.verified);
     assert_eq!(out.design[0].unwrap().motor, 0);
+    // One pass only: its choice is the design (it used to be empty), not verified, since the
+    // demand it was chosen from did not carry it.
+    let one = mass_feedback(demand, &motors, &gears, &s, RankBy::Mass, 1, |_, _| {}).unwrap();
+    assert_eq!(one.status, LoopStatus::MaxIterations);
+    assert_eq!((one.iterations.len(), one.verified_in), (1, 0));
+    assert_eq!(one.design[0].unwrap().motor, 0);
+    assert!(one.design[0].unwrap().passed && !one.verified);
     // A demand that is 30 % higher only while the small actuator (0.9 kg) is carried: the small
     // motor's RMS torque √((0.2625² + 0.325² + 0.104²)/4) = 0.215 > 0.2 then fails (through a
     // gearbox with a 30 N·m average limit, T_av = 21.46, L10 2023 h), so the big one is chosen; carrying the big one the demand is back to 1× and the

@@ -52,7 +52,8 @@ pub struct LoopOutcome {
     pub iterations: Vec<Iteration>,
     /// How the loop ended.
     pub status: LoopStatus,
-    /// The final design per joint.
+    /// The final design per joint (with `max_iterations` = 1, the first pass's choice, made
+    /// without the actuators on the model).
     pub design: Vec<Choice>,
     /// The iteration whose demand carries `design` on the model (its checks are the final ones).
     pub verified_in: usize,
@@ -124,6 +125,8 @@ pub fn mass_feedback<E>(
     let last = iterations.len() - 1;
     let (design, verified_in) = match status {
         LoopStatus::Converged => (iterations[last].chosen.clone(), last),
+        // A single pass carried nothing: its choice is the design, not verified with itself on.
+        LoopStatus::MaxIterations if last == 0 => (iterations[0].chosen.clone(), 0),
         LoopStatus::MaxIterations => (iterations[last].carried.clone(), last),
         LoopStatus::Oscillating { period } => {
             // The states of the cycle are carried by iterations last − period + 1 ..= last.
@@ -155,7 +158,8 @@ pub fn mass_feedback<E>(
             })
         })
         .collect();
-    let verified = design.iter().all(|c| c.is_some_and(|c| c.passed));
+    // Verified only where the demand was computed with the design itself on the model.
+    let verified = same(&design, &it.carried) && design.iter().all(|c| c.is_some_and(|c| c.passed));
     Ok(LoopOutcome {
         iterations,
         status,
