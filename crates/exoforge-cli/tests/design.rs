@@ -421,3 +421,38 @@ fn sensitivity_report_grid_shows_the_tables_margins() {
     assert!(stderr(&out).contains("--report"));
     assert!(!dir.path().join("c.html").exists());
 }
+
+#[test]
+fn ranking_by_price_with_two_currencies_is_refused_naming_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("user.sqlite");
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_exoforge"))
+            .args(args)
+            .env("EXOFORGE_CATALOG", &db)
+            .output()
+            .unwrap()
+    };
+    // The bundled catalog prices in EUR only: ranking by price runs.
+    let eur = run(&["design", "--rank-by", "price", "--format", "json"]);
+    assert!(eur.status.success(), "{}", stderr(&eur));
+    let out = run(&[
+        "catalog",
+        "edit",
+        "HFUS-11-50",
+        "--set",
+        "price=300",
+        "--set",
+        "currency=USD",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mixed = run(&["design", "--rank-by", "price"]);
+    assert_eq!(mixed.status.code(), Some(2), "{}", stderr(&mixed));
+    let msg = stderr(&mixed);
+    assert!(
+        msg.contains("EUR (20 parts) and USD (1 part)") && msg.contains("user.sqlite"),
+        "{msg}"
+    );
+    // By mass the prices are not compared: it runs.
+    assert!(run(&["design"]).status.success());
+}

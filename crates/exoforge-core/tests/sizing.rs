@@ -2,9 +2,9 @@
 
 use exoforge_core::sizing::paper::{paper_sufficient, peak_plus_sd};
 use exoforge_core::sizing::{
-    evaluate, mass_feedback, pareto_front, ratio_study, select_joint, Candidate, CheckId,
-    CheckStatus, GearboxSpec, JointProfile, LifeConvention, LoopStatus, MotorDemand, MotorSpec,
-    RankBy, RatioStudyOptions, RotorInertiaPolicy, SearchOrder, Settings,
+    evaluate, mass_feedback, pareto_front, price_currencies, ratio_study, select_joint, Candidate,
+    CheckId, CheckStatus, GearboxSpec, JointProfile, LifeConvention, LoopStatus, MotorDemand,
+    MotorSpec, RankBy, RatioStudyOptions, RotorInertiaPolicy, SearchOrder, Settings,
 };
 
 fn close(a: f64, b: f64, tol: f64) {
@@ -583,4 +583,47 @@ fn limb_inertia_about_each_joint_is_the_parallel_axis_sum() {
     // their masses and distances); the foot alone about the ankle ≈ 0.015 kg·m².
     let h = chain.distal_inertia_kgm2().unwrap();
     assert!((2.5..3.5).contains(&h[0]) && h[2] < 0.03, "{h:?}");
+}
+
+#[test]
+fn prices_add_only_within_one_known_currency() {
+    let p = profile();
+    let req = p.requirements();
+    let s = settings();
+    let m = |c: Option<&str>| MotorSpec {
+        price: Some(100.0),
+        currency: c.map(String::from),
+        ..motor()
+    };
+    let g = |c: Option<&str>| GearboxSpec {
+        price: Some(50.0),
+        currency: c.map(String::from),
+        ..gearbox()
+    };
+    for (mc, gc, want) in [
+        (Some("EUR"), Some("EUR"), Some(150.0)),
+        (Some("EUR"), Some("USD"), None),
+        (Some("EUR"), None, None),
+        (None, None, None),
+    ] {
+        let e = evaluate(&p, &req, &m(mc), Some(&g(gc)), &s);
+        assert_eq!(e.price, want, "{mc:?} + {gc:?}");
+    }
+    // A part alone keeps its price.
+    assert_eq!(evaluate(&p, &req, &m(None), None, &s).price, Some(100.0));
+    let counts = price_currencies(
+        &[
+            m(Some("EUR")),
+            m(Some("USD")),
+            MotorSpec {
+                price: None,
+                ..motor()
+            },
+        ],
+        &[g(Some("EUR")), g(None)],
+    );
+    assert_eq!(
+        counts,
+        vec![(None, 1), (Some("EUR".into()), 2), (Some("USD".into()), 1)]
+    );
 }

@@ -1462,15 +1462,41 @@ pub(crate) fn combination_mass_kg(
     .map(|m| m + s.housing_mass_kg)
 }
 
-/// Price of a motor with its gearbox (or alone); `None` if unknown or in different currencies.
+/// Price of a motor with its gearbox (or alone); `None` if unknown, or if the two are not in
+/// one known currency.
 pub(crate) fn combination_price(motor: &MotorSpec, gearbox: Option<&GearboxSpec>) -> Option<f64> {
     match gearbox {
         Some(g) => match (motor.price, g.price) {
-            (Some(a), Some(b)) if motor.currency == g.currency => Some(a + b),
+            (Some(a), Some(b)) if motor.currency.is_some() && motor.currency == g.currency => {
+                Some(a + b)
+            }
             _ => None,
         },
         None => motor.price,
     }
+}
+
+/// The currencies of the priced parts and how many parts have a price in each, sorted by code
+/// (`None`: a price without a currency). Prices can be ranked only when there is one.
+pub fn price_currencies(
+    motors: &[MotorSpec],
+    gearboxes: &[GearboxSpec],
+) -> Vec<(Option<String>, usize)> {
+    let mut counts = std::collections::BTreeMap::<Option<String>, usize>::new();
+    let priced = motors
+        .iter()
+        .filter(|m| m.price.is_some())
+        .map(|m| &m.currency)
+        .chain(
+            gearboxes
+                .iter()
+                .filter(|g| g.price.is_some())
+                .map(|g| &g.currency),
+        );
+    for currency in priced {
+        *counts.entry(currency.clone()).or_default() += 1;
+    }
+    counts.into_iter().collect()
 }
 
 fn gear_checks(

@@ -39,8 +39,8 @@ pub mod ratio;
 pub mod select;
 
 pub use checks::{
-    evaluate, evaluate_with, Check, CheckId, CheckStatus, Evaluation, GearboxSpec, LifeConvention,
-    MotorDemand, MotorSpec, RotorInertiaPolicy, Settings, CHECK_COUNT,
+    evaluate, evaluate_with, price_currencies, Check, CheckId, CheckStatus, Evaluation,
+    GearboxSpec, LifeConvention, MotorDemand, MotorSpec, RotorInertiaPolicy, Settings, CHECK_COUNT,
 };
 pub use feedback::{mass_feedback, Choice, Iteration, LoopOutcome, LoopStatus};
 pub use profile::{JointProfile, Requirements};

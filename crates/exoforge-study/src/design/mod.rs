@@ -273,6 +273,28 @@ impl DesignRun {
     }
 }
 
+/// Ranking by price compares prices: refused unless every priced part is in one currency.
+fn check_price_ranking(rank_by: RankBy, parts: &Parts) -> Result<(), StudyError> {
+    let currencies =
+        exoforge_core::sizing::price_currencies(&parts.motor_specs, &parts.gearbox_specs);
+    if rank_by != RankBy::Price || currencies.len() <= 1 {
+        return Ok(());
+    }
+    let listed: Vec<String> = currencies
+        .iter()
+        .map(|(c, n)| {
+            let parts = if *n == 1 { "part" } else { "parts" };
+            format!("{} ({n} {parts})", c.as_deref().unwrap_or("no currency"))
+        })
+        .collect();
+    let (last, rest) = listed.split_last().expect("two or more currencies");
+    Err(StudyError::input(format!(
+        "ranking by price (rank_by = \"price\"): {}: the catalog's prices are in {} and {last}, which cannot be compared; give every price in one currency (`catalog edit PART --set price=… --set currency=…`), or rank by mass or margin",
+        parts.source,
+        rest.join(", ")
+    )))
+}
+
 /// A chosen motor's operating points for plots.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OperatingPoints {
@@ -296,6 +318,7 @@ pub fn run_design(
     progress: &dyn Fn(usize, usize, &str),
 ) -> Result<DesignRun, StudyError> {
     let start = Instant::now();
+    check_price_ranking(options.rank_by, &parts)?;
     // Progress in one scale: a step per possible mass-loop iteration, then the ratio study (a
     // loop that converges early jumps ahead).
     let steps = options.max_iterations.max(1) + 1;
