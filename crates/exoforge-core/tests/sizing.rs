@@ -311,6 +311,29 @@ fn a_rejected_candidate_lists_every_failing_check() {
         CheckStatus::NotChecked
     );
     assert!(e.passed());
+    // A gearbox without its input inertia is treated alike (it used to count as 0 silently);
+    // the check names what is missing.
+    let g = GearboxSpec {
+        input_inertia_kgm2: None,
+        ..gearbox()
+    };
+    let e = evaluate(&p, &req, &motor(), Some(&g), &settings());
+    let c = e.check(CheckId::RotorInertia);
+    assert_eq!(c.status, CheckStatus::MissingData);
+    assert!(c.missing.contains("gearbox's input_inertia_kgm2"), "{c:?}");
+    assert!(!e.passed());
+    let e = evaluate(&p, &req, &motor(), Some(&g), &s);
+    assert_eq!(
+        e.check(CheckId::RotorInertia).status,
+        CheckStatus::NotChecked
+    );
+    assert!(e.passed());
+    // Without a gearbox (an integrated gear) nothing is missing.
+    let e = evaluate(&p, &req, &motor(), None, &settings());
+    assert_ne!(
+        e.check(CheckId::RotorInertia).status,
+        CheckStatus::MissingData
+    );
 }
 
 #[test]

@@ -99,10 +99,12 @@ fn every_ratio_inside_a_band_passes_and_just_outside_fails() {
     let motor_checks_pass =
         |p: &exoforge_study::core::sizing::JointProfile, key: &str, ratio: f64| {
             let m = d.parts.motor_specs.iter().find(|m| m.key == key).unwrap();
+            // The ratio study's ideal gear: the default efficiency, no input inertia, no limits.
             let ideal = GearboxSpec {
                 key: "ideal".into(),
                 ratio,
                 efficiency: Some(d.settings.default_gear_efficiency),
+                input_inertia_kgm2: Some(0.0),
                 ..Default::default()
             };
             let e = evaluate(p, &p.requirements(), m, Some(&ideal), &d.settings);

@@ -115,7 +115,8 @@ pub struct GearboxSpec {
     pub max_input_speed_radps: Option<f64>,
     /// Limit for the average input speed (rad/s).
     pub average_input_speed_radps: Option<f64>,
-    /// Moment of inertia at the input J_gear,in (kg·m²); `None` is taken as 0.
+    /// Moment of inertia at the input J_gear,in (kg·m²); `None` is treated like a missing rotor
+    /// inertia ([`Settings::rotor_inertia_policy`]: rejected, or taken as 0 and flagged).
     pub input_inertia_kgm2: Option<f64>,
     /// Rated output torque T_rated (N·m): the torque of the rated life, and the limit for
     /// average torque where that is missing.
@@ -272,7 +273,8 @@ pub enum CheckId {
     /// Reflected drive inertia (J_rotor + J_gear,in)·N² at the joint (kg·m²) ≤
     /// [`Settings::max_reflected_inertia_ratio`] × the limb's own inertia about the joint;
     /// reported without a limit when no limb inertia is given or the drive goes slack in swing.
-    /// Catalog: `rotor_inertia_kgm2` (required under [`RotorInertiaPolicy::Reject`]).
+    /// Catalog: `rotor_inertia_kgm2` and the gearbox's `input_inertia_kgm2` (required under
+    /// [`RotorInertiaPolicy::Reject`]).
     RotorInertia,
     /// RMS motor torque over the cycle (N·m) ≤ the max. continuous torque
     /// (`nominal_torque_Nm`, else `continuous_stall_torque_Nm`; required).
@@ -1114,14 +1116,20 @@ pub(crate) fn motor_checks(
     m: &MotorSpec,
     n: f64,
     eta: f64,
-    j_gear: f64,
+    j_gear: Option<f64>,
     s: &Settings,
     sink: &mut impl CheckSink,
 ) -> (MotorSide, Option<f64>) {
     use CheckId::*;
     let rotor = m.rotor_inertia_kgm2;
-    let j_total = rotor.unwrap_or(0.0) + j_gear;
-    let reflected = rotor.map(|j| (j + j_gear) * n * n);
+    let j_total = rotor.unwrap_or(0.0) + j_gear.unwrap_or(0.0);
+    let reflected = rotor.zip(j_gear).map(|(j, jg)| (j + jg) * n * n);
+    // What is missing of J_rotor + J_gear,in (the policy treats either alike).
+    let lacking = match (rotor, j_gear) {
+        (None, None) => "rotor_inertia_kgm2 and the gearbox's input_inertia_kgm2",
+        (None, _) => "rotor_inertia_kgm2",
+        _ => "the gearbox's input_inertia_kgm2",
+    };
     sink.put(match (reflected, s.rotor_inertia_policy) {
         // A transmission slack in swing is never back-driven by the wearer: no limit then,
         // whether or not the limb's inertia is known.
@@ -1142,12 +1150,12 @@ pub(crate) fn motor_checks(
             },
         },
         (None, RotorInertiaPolicy::Reject) => Check {
-            note: "without the rotor inertia the inertial torque J·N·q̈ is unknown (policy: reject)",
-            ..missing(RotorInertia, "rotor_inertia_kgm2", true)
+            note: "without the rotor and gearbox input inertias the inertial torque J·N·q̈ is unknown (policy: reject)",
+            ..missing(RotorInertia, lacking, true)
         },
         (None, RotorInertiaPolicy::Ignore) => Check {
-            note: "rotor inertia taken as 0 (policy: ignore): optimistic",
-            ..missing(RotorInertia, "rotor_inertia_kgm2", false)
+            note: "missing rotor or gearbox input inertia taken as 0 (policy: ignore): optimistic",
+            ..missing(RotorInertia, lacking, false)
         },
     });
     let env = envelope(m, s.supply_voltage_v);
@@ -1279,16 +1287,16 @@ pub fn evaluate(
 }
 
 /// The drivetrain through `gearbox` (or a motor's integrated gear): ratio, efficiency (with
-/// whether it was assumed) and the gearbox's input inertia.
-fn drivetrain(gearbox: Option<&GearboxSpec>, s: &Settings) -> (f64, f64, bool, f64) {
+/// whether it was assumed) and the gearbox's input inertia (`None` if the catalog lacks it).
+fn drivetrain(gearbox: Option<&GearboxSpec>, s: &Settings) -> (f64, f64, bool, Option<f64>) {
     match gearbox {
         Some(g) => (
             g.ratio,
             g.efficiency.unwrap_or(s.default_gear_efficiency),
             g.efficiency.is_none(),
-            g.input_inertia_kgm2.unwrap_or(0.0),
+            g.input_inertia_kgm2,
         ),
-        None => (1.0, 1.0, false, 0.0),
+        None => (1.0, 1.0, false, Some(0.0)),
     }
 }
 

@@ -115,7 +115,7 @@ fn motor_pass(
     s: &Settings,
 ) -> (bool, Option<&'static str>, f64) {
     let mut worst = WorstRejection::default();
-    let (side, _) = motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut worst);
+    let (side, _) = motor_checks(p, m, n, s.default_gear_efficiency, Some(0.0), s, &mut worst);
     let failing = worst.0.map(|(_, id)| id.name());
     (failing.is_none(), failing, side.rms_torque_nm)
 }
@@ -150,7 +150,15 @@ impl CheckSink for RejectsEveryRatio {
 /// Every motor check at ratio `n` passes (stopped at the first rejection).
 fn motor_passes(p: &MotorDemand, m: &MotorSpec, n: f64, s: &Settings) -> bool {
     let mut rejected = Rejected::default();
-    motor_checks(p, m, n, s.default_gear_efficiency, 0.0, s, &mut rejected);
+    motor_checks(
+        p,
+        m,
+        n,
+        s.default_gear_efficiency,
+        Some(0.0),
+        s,
+        &mut rejected,
+    );
     !rejected.0
 }
 
@@ -181,7 +189,7 @@ pub fn ratio_study(
         motor,
         optimum,
         s.default_gear_efficiency,
-        0.0,
+        Some(0.0),
         s,
         &mut at_optimum,
     );
