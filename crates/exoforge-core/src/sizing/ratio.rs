@@ -436,7 +436,7 @@ mod tests {
                             &m,
                             fast.optimum_ratio,
                             s.default_gear_efficiency,
-                            0.0,
+                            Some(0.0),
                             &s,
                             &mut at,
                         );
