@@ -17,7 +17,7 @@ use exoforge_study::core::control::ident::BandwidthResult;
 use exoforge_study::core::control::metrics::{GravityResidual, JointMetrics};
 use exoforge_study::core::control::sim::CHANNELS;
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct ControlArgs {
@@ -31,16 +31,18 @@ enum ControlCommand {
     Simulate(SimulateArgs),
     /// Torque bandwidth of one actuator on the fixed-output bench from a PRBS (Table III).
     Bandwidth(BandwidthArgs),
-    /// Identify the hydraulic plant (dead time, valve flow gain and saturation, overlap) so
-    /// that the bench reproduces the file's [fit] target bandwidths (Table III).
+    /// Identify the hydraulic plant (dead times, Smith model gain, valve flow gain, rated flow
+    /// and overlap, the lines' pressure drop) so that the bench reproduces the file's [fit]
+    /// target bandwidths (Table III).
     Fit(FitArgs),
 }
 
 #[derive(Args, Debug)]
 struct FitArgs {
-    /// Control scenario (TOML) with [bandwidth] and [fit] tables.
+    /// Control scenario (TOML) with [bandwidth] and [fit] tables (default: the bundled
+    /// LIMPACT example, data/examples/control_limpact_upper_limb.toml).
     #[arg(long)]
-    config: PathBuf,
+    config: Option<PathBuf>,
     /// Most simulated experiments (each runs every target amplitude).
     #[arg(long = "max-evaluations", default_value_t = 150)]
     max_evaluations: usize,
@@ -51,9 +53,10 @@ struct FitArgs {
 
 #[derive(Args, Debug)]
 struct SimulateArgs {
-    /// Control scenario (TOML), e.g. data/examples/control_limpact_upper_limb.toml.
+    /// Control scenario (TOML) (default: the bundled LIMPACT example,
+    /// data/examples/control_limpact_upper_limb.toml).
     #[arg(long)]
-    config: PathBuf,
+    config: Option<PathBuf>,
     /// Run only this experiment (default: all of the file's).
     #[arg(long)]
     experiment: Option<String>,
@@ -74,9 +77,10 @@ struct SimulateArgs {
 
 #[derive(Args, Debug)]
 struct BandwidthArgs {
-    /// Control scenario (TOML) with a [bandwidth] table (or give --joint).
+    /// Control scenario (TOML) with a [bandwidth] table (or give --joint) (default: the
+    /// bundled LIMPACT example, data/examples/control_limpact_upper_limb.toml).
     #[arg(long)]
-    config: PathBuf,
+    config: Option<PathBuf>,
     /// PRBS amplitudes (N·m), comma-separated; default: the file's amplitudes_Nm.
     #[arg(long = "amplitudes-Nm", value_delimiter = ',')]
     amplitudes_nm: Option<Vec<f64>>,
@@ -102,13 +106,12 @@ pub fn run(args: &ControlArgs) -> Result<Report, CliError> {
     }
 }
 
-fn load(path: &Path, force: bool) -> Result<Scenario, CliError> {
-    Ok(exoforge_study::control::load_scenario(path, force)?)
-}
-
 fn fit(args: &FitArgs) -> Result<Report, CliError> {
-    let fitted =
-        exoforge_study::control::fit_plant(&args.config, args.prbs_order, args.max_evaluations)?;
+    let fitted = exoforge_study::control::fit_plant(
+        args.config.as_deref(),
+        args.prbs_order,
+        args.max_evaluations,
+    )?;
     let (actuator, targets, verified) = (&fitted.actuator, &fitted.targets, &fitted.verified);
     let result = &fitted.result;
     let p = result.parameters;
@@ -228,7 +231,11 @@ fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
         rms_joint_torque_nm: rms,
         rms_joint_torque_without_support_nm: rms_unsupported,
         gravity,
-    } = exoforge_study::control::simulate(&args.config, args.experiment.as_deref(), args.force)?;
+    } = exoforge_study::control::simulate(
+        args.config.as_deref(),
+        args.experiment.as_deref(),
+        args.force,
+    )?;
     let sim = &scenario.simulator;
     let every = match args.series_interval_s {
         None => 1,
@@ -471,14 +478,16 @@ const PAPER_TABLE_III: [(f64, f64, f64); 5] = [
 ];
 
 fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
+    let (source, scenario) =
+        exoforge_study::control::load_scenario(args.config.as_deref(), args.force)?;
     let exoforge_study::control::BandwidthRun {
         scenario,
         joint,
         plan,
         results,
     } = exoforge_study::control::bandwidth(
-        load(&args.config, args.force)?,
-        &args.config.display().to_string(),
+        scenario,
+        &source,
         args.joint.as_deref(),
         args.amplitudes_nm.clone(),
     )?;

@@ -52,7 +52,7 @@ enum Command {
     Motion(motion::MotionArgs),
     /// The actuator catalog (SQLite): list, show, add, edit, remove, import, export, reset.
     Catalog(catalog::CatalogArgs),
-    /// Control simulation of an actuated exoskeleton: simulate, bandwidth.
+    /// Control simulation of an actuated exoskeleton: simulate, bandwidth, fit.
     Control(control::ControlArgs),
     /// Hydraulic cylinders over the gait cycle: geometry, stroke, velocity, pressure, flow, sizing.
     Hydraulic(hydraulic::HydraulicArgs),

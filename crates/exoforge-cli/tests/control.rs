@@ -1,4 +1,4 @@
-//! `exoforge control simulate | bandwidth` end to end: outputs with units in the column
+//! `exoforge control simulate | bandwidth | fit` end to end: outputs with units in the column
 //! names, the HTML report, and bad input refused with exit code 2 and a message that names
 //! the key, the value and what is allowed.
 
@@ -112,6 +112,28 @@ fn simulate_metrics_of_the_upper_limb_example_sit_next_to_the_paper() {
     let metrics = &v["metadata"]["experiments"][0]["metrics"];
     assert_eq!(metrics.as_array().unwrap().len(), 4);
     assert!(v["metadata"]["experiments"][0]["outcome"]["trip"].is_null());
+}
+
+/// Without --config every control command runs the bundled LIMPACT example: the same numbers
+/// as with the file given.
+#[test]
+fn without_config_the_commands_run_the_bundled_limpact_example() {
+    let limpact = repo(LIMPACT);
+    for args in [
+        vec!["control", "simulate", "--experiment", "slow"],
+        vec!["control", "bandwidth", "--amplitudes-Nm", "10"],
+    ] {
+        let bundled = json(&exoforge(&[&args[..], &["--format", "json"]].concat()));
+        let file = json(&exoforge(
+            &[&args[..], &["--config", &limpact, "--format", "json"]].concat(),
+        ));
+        assert_eq!(bundled["rows"], file["rows"], "{args:?}");
+        assert!(!bundled["rows"].as_array().unwrap().is_empty());
+    }
+    // A message about the bundled scenario names it.
+    let o = exoforge(&["control", "simulate", "--experiment", "sideways"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("the file has: slow, fast"), "{}", stderr(&o));
 }
 
 #[test]

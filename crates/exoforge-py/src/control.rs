@@ -32,10 +32,10 @@ fn series(run: &ExperimentRun) -> Map<String, Value> {
 /// Runs the scenario's experiments (or one): name, notes, `experiments` (name, outcome,
 /// metrics, moves, RMS joint torque, time series), `metadata` (the CLI's), as JSON.
 #[pyfunction]
-#[pyo3(signature = (config, *, experiment=None, force=false))]
+#[pyo3(signature = (config=None, *, experiment=None, force=false))]
 pub fn control_simulate(
     py: Python<'_>,
-    config: PathBuf,
+    config: Option<PathBuf>,
     experiment: Option<String>,
     force: bool,
 ) -> PyResult<String> {
@@ -46,7 +46,7 @@ pub fn control_simulate(
         rms_joint_torque_without_support_nm: rms_unsupported,
         gravity,
     } = detached(py, || {
-        exoforge_study::control::simulate(&config, experiment.as_deref(), force)
+        exoforge_study::control::simulate(config.as_deref(), experiment.as_deref(), force)
     })?;
     let sim = &scenario.simulator;
     let mut metadata = Map::new();

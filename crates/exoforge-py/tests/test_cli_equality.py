@@ -118,6 +118,13 @@ def test_control_simulate_equals_the_cli():
         assert_same(list(first.series[name]), column(series["rows"], name), name)
 
 
+def test_control_simulate_without_config_is_the_bundled_limpact_example_as_in_the_cli():
+    want = cli_json("control", "simulate", "--experiment", "slow")
+    got = exoforge.control.simulate(experiment="slow")
+    assert_same(got.metadata, want["metadata"])
+    assert [e.name for e in got.experiments] == ["slow"]
+
+
 def test_population_equals_the_cli():
     want = cli_json("population", "--sample", "3000", "--seed", "7", "--no-progress", "--actuators-for", "male,1.738,85")
     got = exoforge.population(sample=3000, seed=7, actuators_for=("male", 1.738, 85.0))

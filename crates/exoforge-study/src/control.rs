@@ -17,26 +17,43 @@ fn input(e: ControlError) -> StudyError {
     StudyError::input(e.to_string())
 }
 
-/// A scenario file parsed (bounded read, [`exoforge_io::input::read_text`]).
-pub fn read_config(path: &Path) -> Result<ControlConfig, StudyError> {
-    let text = exoforge_io::input::read_text(path)
-        .map_err(|e| StudyError::input(format!("--config {e}")))?;
-    toml::from_str(&text).map_err(|e| StudyError::input(format!("{}: {e}", path.display())))
-}
-
-/// A scenario file parsed and built (`force`: accept a configuration the stiffness check
-/// refuses).
-pub fn load_scenario(path: &Path, force: bool) -> Result<Scenario, StudyError> {
-    read_config(path)?
-        .build(force)
-        .map_err(|e| StudyError::input(format!("{}: {e}", path.display())))
-}
-
 /// The bundled LIMPACT upper-limb scenario (`data/examples/control_limpact_upper_limb.toml`).
 pub const LIMPACT_EXAMPLE: (&str, &str) = (
     "data/examples/control_limpact_upper_limb.toml",
     include_str!("../../../data/examples/control_limpact_upper_limb.toml"),
 );
+
+/// A scenario's text and the name its messages give it: the file at `path` (bounded read,
+/// [`exoforge_io::input::read_text`]), or without a path the bundled LIMPACT example
+/// ([`LIMPACT_EXAMPLE`], named "bundled data/examples/…").
+pub fn scenario_text(path: Option<&Path>) -> Result<(String, String), StudyError> {
+    match path {
+        Some(path) => {
+            let text = exoforge_io::input::read_text(path)
+                .map_err(|e| StudyError::input(format!("--config {e}")))?;
+            Ok((path.display().to_string(), text))
+        }
+        None => {
+            let (name, text) = LIMPACT_EXAMPLE;
+            Ok((format!("bundled {name}"), text.to_string()))
+        }
+    }
+}
+
+/// A scenario parsed: `(source, config)` ([`scenario_text`]).
+pub fn read_config(path: Option<&Path>) -> Result<(String, ControlConfig), StudyError> {
+    let (source, text) = scenario_text(path)?;
+    let config = toml::from_str(&text).map_err(|e| StudyError::input(format!("{source}: {e}")))?;
+    Ok((source, config))
+}
+
+/// A scenario parsed and built: `(source, scenario)` ([`scenario_text`]; `force`: accept a
+/// configuration the stiffness check refuses).
+pub fn load_scenario(path: Option<&Path>, force: bool) -> Result<(String, Scenario), StudyError> {
+    let (source, text) = scenario_text(path)?;
+    let scenario = scenario_from_text(&source, &text, force)?;
+    Ok((source, scenario))
+}
 
 /// A scenario from its text; `source` names it in messages.
 pub fn scenario_from_text(source: &str, text: &str, force: bool) -> Result<Scenario, StudyError> {
@@ -72,14 +89,15 @@ pub struct ControlRun {
     pub gravity: Option<Vec<GravityResidual>>,
 }
 
-/// Runs the experiment named `experiment` of the scenario file at `path`, or all of them.
+/// Runs the experiment named `experiment` of the scenario file at `path` (without a path, the
+/// bundled LIMPACT example), or all of them.
 pub fn simulate(
-    path: &Path,
+    path: Option<&Path>,
     experiment: Option<&str>,
     force: bool,
 ) -> Result<ControlRun, StudyError> {
-    let scenario = load_scenario(path, force)?;
-    simulate_scenario(scenario, &path.display().to_string(), experiment)
+    let (source, scenario) = load_scenario(path, force)?;
+    simulate_scenario(scenario, &source, experiment)
 }
 
 /// Runs the experiment named `experiment` of `scenario` (from `source`), or all of them.
@@ -241,29 +259,29 @@ pub struct PlantFit {
     pub verified: Vec<BandwidthResult>,
 }
 
-/// Identifies the hydraulic plant of the scenario file `path` against its `[fit]` targets
-/// (`core::control::fit`: Nelder–Mead over the logarithms of the effective delay, the valve's
-/// full scale and rated flow, and the spool overlap), searching with PRBS order `prbs_order`
-/// and 2 periods, at most `max_evaluations` experiments, from the file's values; verified with
-/// the file's PRBS. docs/control.md §5.1.
+/// Identifies the hydraulic plant of the scenario file `path` (without a path, the bundled
+/// LIMPACT example) against its `[fit]` targets (`core::control::fit`: Nelder–Mead over the
+/// logarithms of the [`exoforge_core::control::fit::PARAMETERS`]: the effective delay, the
+/// Smith predictor's delay and gain, the valve's full scale, rated flow and overlap, the
+/// lines' pressure drop), searching with PRBS order `prbs_order` and 2 periods, at most
+/// `max_evaluations` experiments, from the file's values; verified with the file's PRBS.
+/// docs/control.md §5.1.
 pub fn fit_plant(
-    path: &Path,
+    path: Option<&Path>,
     prbs_order: u32,
     max_evaluations: usize,
 ) -> Result<PlantFit, StudyError> {
-    let in_file = |e: ControlError| StudyError::input(format!("{}: {e}", path.display()));
-    let config = read_config(path)?;
+    let (source, config) = read_config(path)?;
+    let in_file = |e: ControlError| StudyError::input(format!("{source}: {e}"));
     let scenario = config.build(true).map_err(in_file)?;
     let (Some(plan), Some(fit_cfg)) = (&scenario.bandwidth, &config.fit) else {
         return Err(StudyError::input(format!(
-            "{}: control fit needs a [bandwidth] table (the joint) and a [fit] table of targets",
-            path.display()
+            "{source}: control fit needs a [bandwidth] table (the joint) and a [fit] table of targets"
         )));
     };
     if fit_cfg.targets.is_empty() {
         return Err(StudyError::input(format!(
-            "{}: fit.targets is empty; give rows {{ amplitude_Nm, bandwidth_3dB_Hz, bandwidth_90deg_Hz }}",
-            path.display()
+            "{source}: fit.targets is empty; give rows {{ amplitude_Nm, bandwidth_3dB_Hz, bandwidth_90deg_Hz }}"
         )));
     }
     if !(4..=plan.settings.order).contains(&prbs_order) {
@@ -279,9 +297,8 @@ pub fn fit_plant(
     }
     let joint = &scenario.simulator.joints()[plan.joint].name;
     let actuator = config.joints[joint].actuator.clone();
-    let start = PlantParameters::from_config(&config, &actuator).ok_or_else(|| {
-        StudyError::input(format!("{}: no actuator '{actuator}'", path.display()))
-    })?;
+    let start = PlantParameters::from_config(&config, &actuator)
+        .ok_or_else(|| StudyError::input(format!("{source}: no actuator '{actuator}'")))?;
     let search = PrbsSettings {
         order: prbs_order,
         periods: 2,

@@ -90,17 +90,22 @@ class SimulationResult:
 
 
 def simulate(
-    config: PathLike, *, experiment: Optional[str] = None, force: bool = False
+    config: Optional[PathLike] = None, *, experiment: Optional[str] = None, force: bool = False
 ) -> SimulationResult:
     """Runs the scenario's experiments (or only ``experiment``).
 
     Args:
-        config: control scenario TOML, e.g. data/examples/control_limpact_upper_limb.toml.
+        config: control scenario TOML; default: the bundled LIMPACT example
+            (data/examples/control_limpact_upper_limb.toml), as ``exoforge control simulate``.
         experiment: run only this one.
         force: simulate virtual stiffnesses at or above the spring stiffness (not passive).
     """
     return SimulationResult(
         json.loads(
-            _native.control_simulate(os.fspath(config), experiment=experiment, force=force)
+            _native.control_simulate(
+                None if config is None else os.fspath(config),
+                experiment=experiment,
+                force=force,
+            )
         )
     )
