@@ -133,7 +133,11 @@ fn without_config_the_commands_run_the_bundled_limpact_example() {
     // A message about the bundled scenario names it.
     let o = exoforge(&["control", "simulate", "--experiment", "sideways"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("the file has: slow, fast"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the file has: slow, fast"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

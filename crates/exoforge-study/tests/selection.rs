@@ -166,3 +166,20 @@ fn every_ratio_inside_a_band_passes_and_just_outside_fails() {
     }
     assert!(outside > 1000, "{outside} grid points outside the bands");
 }
+
+/// The JSON spells every check as the tables and messages do (`CheckId::name`; the L10 life was
+/// "gear-life" in JSON and "gear-life-L10" in the tables).
+#[test]
+fn a_check_serialises_as_its_name() {
+    use exoforge_study::core::sizing::checks::CheckId;
+    for id in CheckId::ALL {
+        assert_eq!(
+            serde_json::to_value(id).unwrap(),
+            serde_json::Value::String(id.name().into())
+        );
+    }
+    assert_eq!(
+        serde_json::to_value(CheckId::GearLife).unwrap(),
+        "gear-life-L10"
+    );
+}

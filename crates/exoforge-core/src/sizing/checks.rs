@@ -267,8 +267,7 @@ impl Settings {
 }
 
 /// Every check, in report order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CheckId {
     /// Reflected drive inertia (J_rotor + J_gear,in)·N² at the joint (kg·m²) ≤
     /// [`Settings::max_reflected_inertia_ratio`] × the limb's own inertia about the joint;
@@ -329,6 +328,13 @@ pub enum CheckId {
 /// Number of checks (the length of [`CheckId::ALL`]).
 pub const CHECK_COUNT: usize = 16;
 
+/// Serialised as its [`CheckId::name`] (one spelling in the JSON and the tables).
+impl Serialize for CheckId {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
 impl CheckId {
     /// Every check in report order; `id as usize` is its index.
     pub const ALL: [CheckId; CHECK_COUNT] = [
@@ -350,7 +356,7 @@ impl CheckId {
         CheckId::GearLife,
     ];
 
-    /// The check's name in reports and error messages (`motor-rms-torque`, …).
+    /// The check's name in reports, error messages and JSON (`motor-rms-torque`, …).
     pub const fn name(self) -> &'static str {
         match self {
             CheckId::RotorInertia => "rotor-inertia",
