@@ -249,61 +249,9 @@ fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
         }
     };
     let joints: Vec<String> = sim.joints().iter().map(|j| j.name.clone()).collect();
-    // The paper's simulated Table V next to a four-joint scenario's slow and fast runs.
-    let paper_columns = joints.len() == 4;
-    let mut report = if !args.series {
-        let mut columns = vec!["experiment".to_string(), "metric".to_string()];
-        columns.extend(joints.iter().cloned());
-        if paper_columns {
-            columns.extend((1..=4).map(|j| format!("paper_sim_joint{j}")));
-        }
-        let mut r = Report::new(
-            format!(
-                "{}: Table V metrics (Otten et al. 2015 layout)",
-                scenario.name
-            ),
-            columns,
-        );
-        for (run, rms) in runs.iter().zip(&rms) {
-            let mut row: Vec<Cell> = vec![run.name.clone().into(), "rms_joint_torque_Nm".into()];
-            row.extend(rms.iter().map(|v| Cell::from(*v)));
-            if paper_columns {
-                row.extend((0..4).map(|_| Cell::Empty));
-            }
-            r.push(row);
-            for k in 0..6 {
-                let mut row = vec![run.name.clone().into()];
-                let mut name = "";
-                let mut cells = Vec::new();
-                for m in &run.metrics {
-                    let rows = metric_rows(m);
-                    name = rows[k].0;
-                    cells.push(rows[k].1.clone());
-                }
-                row.push(name.into());
-                row.extend(cells);
-                if paper_columns {
-                    let speed = match run.name.as_str() {
-                        "slow" => Some(0),
-                        "fast" => Some(1),
-                        _ => None,
-                    };
-                    let paper = PAPER_SIM_TABLE_V.iter().find(|p| p.0 == name);
-                    #[allow(clippy::needless_range_loop)]
-                    for j in 0..4 {
-                        row.push(match (speed, paper) {
-                            (Some(s), Some(p)) => p.1[s][j].into(),
-                            (Some(s), None) if name == "coupling_from_joint" => {
-                                format!("joint{}", PAPER_COUPLING_FROM[s][j]).into()
-                            }
-                            _ => Cell::Empty,
-                        });
-                    }
-                }
-                r.push(row);
-            }
-        }
-        r
+    let metrics = metrics_report(&scenario, &runs, &rms);
+    let (mut report, series_metrics) = if !args.series {
+        (metrics, None)
     } else {
         let mut columns = vec!["experiment".to_string(), "time_s".to_string()];
         for (j, name) in joints.iter().enumerate() {
@@ -335,7 +283,7 @@ fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
                 r.push(row);
             }
         }
-        r
+        (r, Some(metrics))
     };
     for n in &scenario.notes {
         report.note(n.clone());
@@ -451,11 +399,108 @@ fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
                "actuator_substeps_per_multibody_step": n_sub, "multibody_step_s": sim.multibody_step_s()}),
     );
     if let Some(path) = &args.report {
-        let html = simulate_html(&scenario, &runs, gravity.as_deref())?;
+        let table = series_metrics.as_ref().unwrap_or(&report);
+        let html = simulate_html(&scenario, &runs, table, &report.notes, gravity.as_deref())?;
         report.files.push(Staged::text("--report", path, &html)?);
         report.note(format!("HTML report written to {}", path.display()));
     }
     Ok(report)
+}
+
+/// The Table V metrics of each run, one row per metric (and the RMS joint torque), with the
+/// paper's simulated values beside a four-joint scenario's slow and fast runs.
+fn metrics_report(scenario: &Scenario, runs: &[ExperimentRun], rms: &[Vec<f64>]) -> Report {
+    let joints: Vec<String> = scenario
+        .simulator
+        .joints()
+        .iter()
+        .map(|j| j.name.clone())
+        .collect();
+    let paper_columns = joints.len() == 4;
+    let mut columns = vec!["experiment".to_string(), "metric".to_string()];
+    columns.extend(joints.iter().cloned());
+    if paper_columns {
+        columns.extend((1..=4).map(|j| format!("paper_sim_joint{j}")));
+    }
+    let mut r = Report::new(
+        format!(
+            "{}: Table V metrics (Otten et al. 2015 layout)",
+            scenario.name
+        ),
+        columns,
+    );
+    for (run, rms) in runs.iter().zip(rms) {
+        let mut row: Vec<Cell> = vec![run.name.clone().into(), "rms_joint_torque_Nm".into()];
+        row.extend(rms.iter().map(|v| Cell::from(*v)));
+        if paper_columns {
+            row.extend((0..4).map(|_| Cell::Empty));
+        }
+        r.push(row);
+        for k in 0..6 {
+            let mut row = vec![run.name.clone().into()];
+            let mut name = "";
+            let mut cells = Vec::new();
+            for m in &run.metrics {
+                let rows = metric_rows(m);
+                name = rows[k].0;
+                cells.push(rows[k].1.clone());
+            }
+            row.push(name.into());
+            row.extend(cells);
+            if paper_columns {
+                let speed = match run.name.as_str() {
+                    "slow" => Some(0),
+                    "fast" => Some(1),
+                    _ => None,
+                };
+                let paper = PAPER_SIM_TABLE_V.iter().find(|p| p.0 == name);
+                #[allow(clippy::needless_range_loop)]
+                for j in 0..4 {
+                    row.push(match (speed, paper) {
+                        (Some(s), Some(p)) => p.1[s][j].into(),
+                        (Some(s), None) if name == "coupling_from_joint" => {
+                            format!("joint{}", PAPER_COUPLING_FROM[s][j]).into()
+                        }
+                        _ => Cell::Empty,
+                    });
+                }
+            }
+            r.push(row);
+        }
+    }
+    r
+}
+
+/// Table III's layout: per PRBS amplitude, the −3 dB and −90° bandwidths, the mean coherence
+/// and the paper's values where it has the amplitude.
+fn table_iii_report(scenario: &str, joint: &str, results: &[BandwidthResult]) -> Report {
+    let mut r = Report::new(
+        format!("{scenario}: torque bandwidth of {joint} (Table III layout)"),
+        [
+            "amplitude_Nm",
+            "bandwidth_3dB_Hz",
+            "bandwidth_90deg_Hz",
+            "mean_coherence",
+            "paper_bandwidth_3dB_Hz",
+            "paper_bandwidth_90deg_Hz",
+        ]
+        .map(String::from)
+        .to_vec(),
+    );
+    for b in results {
+        let paper = PAPER_TABLE_III
+            .iter()
+            .find(|p| (p.0 - b.amplitude_nm).abs() < 1e-9);
+        r.push(vec![
+            b.amplitude_nm.into(),
+            b.bandwidth_3db_hz.into(),
+            b.bandwidth_90deg_hz.into(),
+            b.mean_coherence.into(),
+            paper.map(|p| p.1).into(),
+            paper.map(|p| p.2).into(),
+        ]);
+    }
+    r
 }
 
 fn fmt_list(v: &[f64], digits: usize) -> String {
@@ -493,7 +538,7 @@ fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
     )?;
     let sim = &scenario.simulator;
     let name = &sim.joints()[joint].name;
-    let mut report = if args.response {
+    let (mut report, response_table) = if args.response {
         let mut r = Report::new(
             format!(
                 "{}: torque frequency response of {name} (fixed output, 1/20-decade bands)",
@@ -521,38 +566,9 @@ fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
                 ]);
             }
         }
-        r
+        (r, Some(table_iii_report(&scenario.name, name, &results)))
     } else {
-        let mut r = Report::new(
-            format!(
-                "{}: torque bandwidth of {name} (Table III layout)",
-                scenario.name
-            ),
-            [
-                "amplitude_Nm",
-                "bandwidth_3dB_Hz",
-                "bandwidth_90deg_Hz",
-                "mean_coherence",
-                "paper_bandwidth_3dB_Hz",
-                "paper_bandwidth_90deg_Hz",
-            ]
-            .map(String::from)
-            .to_vec(),
-        );
-        for b in &results {
-            let paper = PAPER_TABLE_III
-                .iter()
-                .find(|p| (p.0 - b.amplitude_nm).abs() < 1e-9);
-            r.push(vec![
-                b.amplitude_nm.into(),
-                b.bandwidth_3db_hz.into(),
-                b.bandwidth_90deg_hz.into(),
-                b.mean_coherence.into(),
-                paper.map(|p| p.1).into(),
-                paper.map(|p| p.2).into(),
-            ]);
-        }
-        r
+        (table_iii_report(&scenario.name, name, &results), None)
     };
     let s = &plan.settings;
     report.note(format!(
@@ -581,7 +597,8 @@ fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
             .collect::<Vec<_>>()),
     );
     if let Some(path) = &args.report {
-        let html = bandwidth_html(&scenario, name, &results)?;
+        let table = response_table.as_ref().unwrap_or(&report);
+        let html = bandwidth_html(&scenario, name, &results, table)?;
         report.files.push(Staged::text("--report", path, &html)?);
         report.note(format!("HTML report written to {}", path.display()));
     }
@@ -622,12 +639,14 @@ fn html_page(title: &str, body: &str) -> String {
 fn simulate_html(
     scenario: &Scenario,
     runs: &[ExperimentRun],
+    metrics: &Report,
+    notes: &[String],
     gravity: Option<&[GravityResidual]>,
 ) -> Result<String, CliError> {
     let sim = &scenario.simulator;
     let mut body = String::new();
     body += "<ul>";
-    for n in &scenario.notes {
+    for n in notes {
         body += &format!("<li>{}</li>", escape(n));
     }
     body += "</ul>";
@@ -642,29 +661,37 @@ fn simulate_html(
                     .map_or("No safety stop.".to_string(), |t| t.to_string())
             )
         );
-        body += "<table><tr><th>metric</th>";
-        for m in &run.metrics {
-            body += &format!("<th>{}</th>", escape(&m.joint));
-        }
-        body += "</tr>";
-        for k in 0..6 {
-            let name = metric_rows(&run.metrics[0])[k].0;
-            body += &format!("<tr><td>{name}</td>");
-            for m in &run.metrics {
-                let cell = match &metric_rows(m)[k].1 {
-                    Cell::Number(v) => format!("{v:.2}"),
-                    Cell::Text(t) => escape(t),
-                    _ => String::new(),
-                };
-                body += &format!("<td>{cell}</td>");
-            }
-            body += "</tr>";
-        }
-        body += "</table>";
+        let name = Cell::Text(run.name.clone());
+        body += &metrics.html_table(|row| row.first() == Some(&name));
+        // At most ≈ 2000 points per line keeps the page small.
         let log = &run.log;
+        let stride = (log.len() / 2000).max(1);
+        let errors: Vec<plot::Series> = sim
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(j, joint)| plot::Series {
+                label: joint.name.clone(),
+                points: log
+                    .time_s
+                    .iter()
+                    .zip(log.channel(j, 0).iter().zip(log.channel(j, 1)))
+                    .step_by(stride)
+                    .map(|(t, (q, r))| (*t, 1e3 * (q - r)))
+                    .collect(),
+                color: &plot::COLORS[j % plot::COLORS.len()],
+            })
+            .collect();
+        body += "<figure>";
+        body += &plot::lines(
+            &format!("{}: tracking error q − q_ref (every joint)", run.name),
+            "time (s)",
+            "error (mrad)",
+            &errors,
+            false,
+        )?;
+        body += "</figure>";
         for (j, joint) in sim.joints().iter().enumerate() {
-            // At most ≈ 2000 points per line keeps the page small.
-            let stride = (log.len() / 2000).max(1);
             let series = |ch: usize, label: &str, color: usize| plot::Series {
                 label: label.to_string(),
                 points: log
@@ -717,26 +744,9 @@ fn bandwidth_html(
     scenario: &Scenario,
     joint: &str,
     results: &[BandwidthResult],
+    table: &Report,
 ) -> Result<String, CliError> {
-    let mut body = String::from(
-        "<table><tr><th>amplitude (N·m)</th><th>−3 dB (Hz)</th><th>−90° (Hz)</th><th>mean coherence</th><th>paper −3 dB (Hz)</th><th>paper −90° (Hz)</th></tr>",
-    );
-    let opt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.1}"));
-    for b in results {
-        let paper = PAPER_TABLE_III
-            .iter()
-            .find(|p| (p.0 - b.amplitude_nm).abs() < 1e-9);
-        body += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{}</td><td>{}</td></tr>",
-            b.amplitude_nm,
-            opt(b.bandwidth_3db_hz),
-            opt(b.bandwidth_90deg_hz),
-            b.mean_coherence,
-            opt(paper.map(|p| p.1)),
-            opt(paper.map(|p| p.2))
-        );
-    }
-    body += "</table>";
+    let mut body = table.html_table(|_| true);
     let smoothed: Vec<_> = results
         .iter()
         .map(|b| b.response.log_smoothed(40))

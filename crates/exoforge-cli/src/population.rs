@@ -616,20 +616,8 @@ fn html_report(part: &PopulationPart, report: &Report) -> String {
         }
         body += "</div>";
     }
-    body += "<h2>Statistics</h2><table><tr>";
-    for c in &report.columns {
-        body += &format!("<th>{}</th>", escape(c));
-    }
-    body += "</tr>";
-    let csv = report.render(crate::report::Format::Csv);
-    for line in csv.lines().skip(1) {
-        body += "<tr>";
-        for cell in line.split(',') {
-            body += &format!("<td>{}</td>", escape(cell));
-        }
-        body += "</tr>";
-    }
-    body += "</table>";
+    body += "<h2>Statistics</h2>";
+    body += &report.html_table(|_| true);
     exoforge_present::page("Exoforge population", &body)
 }
 

@@ -141,6 +141,25 @@ impl Report {
         }
     }
 
+    /// The columns and the rows `keep` accepts as an HTML `<table>`, cells as in the terminal
+    /// table (for the `--report` pages: the same rows as the command's output).
+    pub fn html_table(&self, keep: impl Fn(&[Cell]) -> bool) -> String {
+        let escape = exoforge_present::escape;
+        let mut out = String::from("<div style=\"overflow-x: auto\"><table><tr>");
+        for c in &self.columns {
+            out += &format!("<th>{}</th>", escape(c));
+        }
+        out += "</tr>";
+        for row in self.rows.iter().filter(|r| keep(r)) {
+            out += "<tr>";
+            for cell in row {
+                out += &format!("<td>{}</td>", escape(&cell.table()));
+            }
+            out += "</tr>";
+        }
+        out + "</table></div>"
+    }
+
     fn render_csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(&self.columns).expect("in-memory CSV");
