@@ -2,7 +2,7 @@
 //! report, the replication mode and bad input (exit 2).
 
 mod common;
-use common::{exoforge, stderr};
+use common::{exoforge, exoforge_with_catalog, stderr};
 use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
@@ -275,13 +275,7 @@ fn a_part_added_to_the_catalog_is_a_design_candidate_without_extra_flags() {
          mass_g = 420\nsource = \"test part\"\n",
     )
     .unwrap();
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_exoforge"))
-            .args(args)
-            .env("EXOFORGE_CATALOG", &db)
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| exoforge_with_catalog(&db, args);
     let before = run(&["design", "--format", "json"]);
     assert!(before.status.success(), "{}", stderr(&before));
     let before: Value = serde_json::from_slice(&before.stdout).unwrap();
@@ -426,13 +420,7 @@ fn sensitivity_report_grid_shows_the_tables_margins() {
 fn ranking_by_price_with_two_currencies_is_refused_naming_them() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("user.sqlite");
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_exoforge"))
-            .args(args)
-            .env("EXOFORGE_CATALOG", &db)
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| exoforge_with_catalog(&db, args);
     // The bundled catalog prices in EUR only: ranking by price runs.
     let eur = run(&["design", "--rank-by", "price", "--format", "json"]);
     assert!(eur.status.success(), "{}", stderr(&eur));

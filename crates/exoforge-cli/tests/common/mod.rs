@@ -31,9 +31,14 @@ pub fn test_catalog() -> &'static Path {
 
 /// `exoforge ARGS` with the test catalog as `EXOFORGE_CATALOG`.
 pub fn exoforge(args: &[&str]) -> Output {
+    exoforge_with_catalog(test_catalog(), args)
+}
+
+/// `exoforge ARGS` with `catalog` as `EXOFORGE_CATALOG` (a test's own, to edit).
+pub fn exoforge_with_catalog(catalog: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_exoforge"))
         .args(args)
-        .env("EXOFORGE_CATALOG", test_catalog())
+        .env("EXOFORGE_CATALOG", catalog)
         .env_remove("EXOFORGE_CATALOG_BUSY_TIMEOUT_MS")
         .stdin(Stdio::null())
         .output()
