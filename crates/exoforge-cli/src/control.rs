@@ -153,9 +153,19 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
         }
     ));
     let names: Vec<&str> = PARAMETERS.iter().map(|(name, ..)| *name).collect();
+    let held: Vec<&str> = names
+        .iter()
+        .copied()
+        .filter(|n| !result.free.contains(n))
+        .collect();
     report.note(format!(
-        "Nelder–Mead over ln({}): {} evaluations (PRBS order {}, 2 periods), cost {:.4}; verified with the file's PRBS (order {}, {} periods)",
-        names.join(", "),
+        "Nelder–Mead over ln({}){}: {} evaluations (PRBS order {}, 2 periods), cost {:.4}; verified with the file's PRBS (order {}, {} periods)",
+        result.free.join(", "),
+        if held.is_empty() {
+            String::new()
+        } else {
+            format!(", {} held at the file's values", held.join(", "))
+        },
         result.evaluations,
         fitted.search.order,
         result.cost,
@@ -173,6 +183,9 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
     ));
     report.metadata.insert("parameters".into(), json!(p));
     report.metadata.insert("cost".into(), json!(result.cost));
+    report
+        .metadata
+        .insert("free_parameters".into(), json!(result.free));
     Ok(report)
 }
 

@@ -361,6 +361,27 @@ fn fit_reports_the_bandwidths_reached_against_the_targets() {
     assert_eq!(rows[1]["target_3dB_Hz"], 138.0);
     let p = &v["metadata"]["parameters"];
     assert!(p["delay_s"].as_f64().unwrap() > 0.0 && p["delay_s"].as_f64().unwrap() < 0.02);
+    // The example holds the overlap at exactly 0 ([fit] fixed); the other six are searched.
+    assert_eq!(p["valve_overlap"], 0.0);
+    let free = v["metadata"]["free_parameters"].as_array().unwrap();
+    assert_eq!(free.len(), 6);
+    assert!(!free.contains(&serde_json::json!("valve_overlap")));
+    // A name that is not a fitted parameter: exit 2 naming the key, the value and the names.
+    let dir = tempfile::tempdir().unwrap();
+    let bad = edited(
+        &dir,
+        r#"fixed = ["valve_overlap"]"#,
+        r#"fixed = ["valve_gain"]"#,
+    );
+    let o = exoforge(&["control", "fit", "--config", bad.to_str().unwrap()]);
+    refused(
+        &o,
+        &[
+            "fit.fixed",
+            "valve_gain",
+            "line_pressure_drop_at_rated_flow_Pa",
+        ],
+    );
     // Without a [fit] table: exit 2 naming what is missing.
     let o = exoforge(&["control", "fit", "--config", &repo(KNEE)]);
     assert_eq!(o.status.code(), Some(2));

@@ -261,9 +261,9 @@ pub struct PlantFit {
 
 /// Identifies the hydraulic plant of the scenario file `path` (without a path, the bundled
 /// LIMPACT example) against its `[fit]` targets (`core::control::fit`: Nelder–Mead over the
-/// logarithms of the [`exoforge_core::control::fit::PARAMETERS`]: the effective delay, the
-/// Smith predictor's delay and gain, the valve's full scale, rated flow and overlap, the
-/// lines' pressure drop), searching with PRBS order `prbs_order` and 2 periods, at most
+/// logarithms of the [`exoforge_core::control::fit::PARAMETERS`] not listed in `[fit] fixed`:
+/// the effective delay, the Smith predictor's delay and gain, the valve's full scale, rated
+/// flow and overlap, the lines' pressure drop), searching with PRBS order `prbs_order` and 2 periods, at most
 /// `max_evaluations` experiments, from the file's values; verified with the file's PRBS.
 /// docs/control.md §5.1.
 pub fn fit_plant(
@@ -311,6 +311,7 @@ pub fn fit_plant(
         &actuator,
         &targets,
         start,
+        &fit_cfg.fixed,
         &search,
         max_evaluations,
     )

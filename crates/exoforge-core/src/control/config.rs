@@ -504,6 +504,10 @@ pub struct FitConfig {
     pub source: String,
     /// The target bandwidths to fit.
     pub targets: Vec<super::fit::BandwidthTarget>,
+    /// Parameters held at the file's values (names of [`super::fit::PARAMETERS`]), e.g.
+    /// `valve_overlap` to keep a zero overlap.
+    #[serde(default)]
+    pub fixed: Vec<String>,
 }
 
 /// The weight-support linkage of Fig. 4 ([`super::weight_support`]).

@@ -7,8 +7,9 @@
 //!
 //! Cost: Σ_amplitudes w [ln(f₋₃/f₋₃*)² + ln(f₋₉₀/f₋₉₀*)²] (relative errors, both definitions
 //! weighted alike, w the row's weight; a bandwidth not reached costs ln(4)²). Minimised by Nelder–Mead (Nelder &
-//! Mead 1965; the standard coefficients 1, 2, ½, ½) in the logarithms of the parameters, each
-//! clamped to its configuration range; deterministic (same start, same result).
+//! Mead 1965; the standard coefficients 1, 2, ½, ½; [`nelder_mead`]) in the logarithms of the
+//! parameters, each clamped to its search range; those the file lists as `fixed` keep their
+//! values. Deterministic (same start, same result).
 
 use super::config::ControlConfig;
 use super::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
@@ -132,12 +133,6 @@ impl PlantParameters {
         std::array::from_fn(|i| v[i].clamp(PARAMETERS[i].1, PARAMETERS[i].2).ln())
     }
 
-    fn from_log(x: &[f64; N]) -> Self {
-        Self::from_values(std::array::from_fn(|i| {
-            x[i].exp().clamp(PARAMETERS[i].1, PARAMETERS[i].2)
-        }))
-    }
-
     /// The values `config` gives `actuator` (the configuration's defaults where it is silent;
     /// t̂_d defaults to t_d as in the controller). None if there is no such actuator.
     pub fn from_config(config: &ControlConfig, actuator: &str) -> Option<Self> {
@@ -222,15 +217,20 @@ pub struct FitResult {
     pub evaluations: usize,
     /// The bandwidths of the best parameters at every target amplitude.
     pub results: Vec<BandwidthResult>,
+    /// The names of the parameters searched (the others were held at their start values).
+    pub free: Vec<&'static str>,
 }
 
 /// Fits the plant of `actuator` from `start`, at most `max_evaluations` simulated experiments
-/// (each runs every target amplitude with `settings`).
+/// (each runs every target amplitude with `settings`). The parameters named in `fixed` (names
+/// of [`PARAMETERS`]) keep their `start` values exactly (an overlap of 0 stays 0, which the
+/// logarithmic search cannot represent); the search runs over the others.
 pub fn fit(
     config: &ControlConfig,
     actuator: &str,
     targets: &[BandwidthTarget],
     start: PlantParameters,
+    fixed: &[String],
     settings: &PrbsSettings,
     max_evaluations: usize,
 ) -> Result<FitResult, ControlError> {
@@ -244,71 +244,223 @@ pub fn fit(
     for (row, t) in targets.iter().enumerate() {
         t.validate(row)?;
     }
-    let evaluations = std::cell::Cell::new(0usize);
-    let f = |x: &[f64; N]| -> Result<f64, ControlError> {
-        evaluations.set(evaluations.get() + 1);
-        let c = PlantParameters::from_log(x).apply(config, actuator);
-        Ok(cost(&bandwidths(&c, targets, settings)?, targets))
+    let free = free_parameters(fixed)?;
+    let start_values = start.values();
+    let log_start = start.to_log();
+    let parameters_at = |x: &[f64]| {
+        let mut v = start_values;
+        for (&i, &xi) in free.iter().zip(x) {
+            v[i] = xi.exp().clamp(PARAMETERS[i].1, PARAMETERS[i].2);
+        }
+        PlantParameters::from_values(v)
     };
-    // Initial simplex: the start and a 30 % step in each log-parameter.
-    let x0 = start.to_log();
-    let mut simplex: Vec<([f64; N], f64)> = Vec::with_capacity(N + 1);
-    simplex.push((x0, f(&x0)?));
-    for i in 0..N {
-        let mut x = x0;
-        x[i] += 0.3;
-        simplex.push((x, f(&x)?));
+    let x0: Vec<f64> = free.iter().map(|&i| log_start[i]).collect();
+    let search = nelder_mead(
+        |x| {
+            let c = parameters_at(x).apply(config, actuator);
+            Ok::<_, ControlError>(cost(&bandwidths(&c, targets, settings)?, targets))
+        },
+        &x0,
+        0.3,
+        1e-6,
+        max_evaluations,
+    )?;
+    let parameters = parameters_at(&search.x);
+    let results = bandwidths(&parameters.apply(config, actuator), targets, settings)?;
+    Ok(FitResult {
+        parameters,
+        cost: search.cost,
+        results,
+        evaluations: search.evaluations,
+        free: free.iter().map(|&i| PARAMETERS[i].0).collect(),
+    })
+}
+
+/// Indices into [`PARAMETERS`] of those not named in `fixed`; Err for an unknown name or if
+/// none is left.
+fn free_parameters(fixed: &[String]) -> Result<Vec<usize>, ControlError> {
+    let names = || {
+        PARAMETERS
+            .iter()
+            .map(|p| p.0)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for name in fixed {
+        if !PARAMETERS.iter().any(|p| p.0 == name) {
+            return Err(ControlError::invalid(
+                "fit.fixed",
+                name,
+                format!("names of the fitted parameters: {}", names()),
+            ));
+        }
     }
-    while evaluations.get() < max_evaluations {
+    let free: Vec<usize> = (0..N)
+        .filter(|&i| !fixed.iter().any(|f| f == PARAMETERS[i].0))
+        .collect();
+    if free.is_empty() {
+        return Err(ControlError::invalid(
+            "fit.fixed",
+            fixed.join(", "),
+            "at least one parameter left free",
+        ));
+    }
+    Ok(free)
+}
+
+/// The outcome of [`nelder_mead`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Minimum {
+    /// The best point found.
+    pub x: Vec<f64>,
+    /// f there.
+    pub cost: f64,
+    /// Calls of f.
+    pub evaluations: usize,
+}
+
+/// Minimises `f` over ℝⁿ by the Nelder–Mead simplex method (Nelder & Mead 1965; reflection 1,
+/// expansion 2, contraction ½, shrink ½), from the simplex x₀, x₀ + `step`·e_i. Stops when the
+/// simplex's costs agree within `tolerance` or after `max_evaluations` calls of `f` (the
+/// simplex's n + 1 first, whatever the limit). Deterministic; the first error of `f` ends it.
+pub fn nelder_mead<E>(
+    mut f: impl FnMut(&[f64]) -> Result<f64, E>,
+    x0: &[f64],
+    step: f64,
+    tolerance: f64,
+    max_evaluations: usize,
+) -> Result<Minimum, E> {
+    let n = x0.len();
+    let evaluations = std::cell::Cell::new(0usize);
+    let mut eval = |x: &[f64]| {
+        evaluations.set(evaluations.get() + 1);
+        f(x)
+    };
+    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
+    simplex.push((x0.to_vec(), eval(x0)?));
+    for i in 0..n {
+        let mut x = x0.to_vec();
+        x[i] += step;
+        let fx = eval(&x)?;
+        simplex.push((x, fx));
+    }
+    let mut centroid = vec![0.0; n];
+    loop {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        if simplex[N].1 - simplex[0].1 < 1e-6 {
+        if n == 0 || simplex[n].1 - simplex[0].1 < tolerance || evaluations.get() >= max_evaluations
+        {
             break;
         }
-        let mut centroid = [0.0; N];
-        for (x, _) in &simplex[..N] {
-            for k in 0..N {
-                centroid[k] += x[k] / N as f64;
+        centroid.fill(0.0);
+        for (x, _) in &simplex[..n] {
+            for (c, xk) in centroid.iter_mut().zip(x) {
+                *c += xk / n as f64;
             }
         }
-        let worst = simplex[N].0;
-        let along = |t: f64| -> [f64; N] {
-            std::array::from_fn(|k| centroid[k] + t * (worst[k] - centroid[k]))
+        let worst = simplex[n].0.clone();
+        let along = |t: f64| -> Vec<f64> {
+            centroid
+                .iter()
+                .zip(&worst)
+                .map(|(c, w)| c + t * (w - c))
+                .collect()
         };
         let xr = along(-1.0);
-        let fr = f(&xr)?;
+        let fr = eval(&xr)?;
         if fr < simplex[0].1 {
             let xe = along(-2.0);
-            let fe = f(&xe)?;
-            simplex[N] = if fe < fr { (xe, fe) } else { (xr, fr) };
-        } else if fr < simplex[N - 1].1 {
-            simplex[N] = (xr, fr);
+            let fe = eval(&xe)?;
+            simplex[n] = if fe < fr { (xe, fe) } else { (xr, fr) };
+        } else if fr < simplex[n - 1].1 {
+            simplex[n] = (xr, fr);
         } else {
-            let xc = if fr < simplex[N].1 {
+            let xc = if fr < simplex[n].1 {
                 along(-0.5)
             } else {
                 along(0.5)
             };
-            let fc = f(&xc)?;
-            if fc < fr.min(simplex[N].1) {
-                simplex[N] = (xc, fc);
+            let fc = eval(&xc)?;
+            if fc < fr.min(simplex[n].1) {
+                simplex[n] = (xc, fc);
             } else {
-                let best = simplex[0].0;
+                let best = simplex[0].0.clone();
                 for s in simplex.iter_mut().skip(1) {
-                    for (x, b) in s.0.iter_mut().zip(best) {
+                    for (x, b) in s.0.iter_mut().zip(&best) {
                         *x = b + 0.5 * (*x - b);
                     }
-                    s.1 = f(&s.0)?;
+                    s.1 = eval(&s.0)?;
                 }
             }
         }
     }
-    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let parameters = PlantParameters::from_log(&simplex[0].0);
-    let results = bandwidths(&parameters.apply(config, actuator), targets, settings)?;
-    Ok(FitResult {
-        parameters,
-        cost: simplex[0].1,
-        results,
+    let (x, cost) = simplex.swap_remove(0);
+    Ok(Minimum {
+        x,
+        cost,
         evaluations: evaluations.get(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rosenbrock's function, minimum 0 at (1, 1) (Rosenbrock 1960): the classic test of a
+    /// simplex search along a curved valley.
+    #[test]
+    fn nelder_mead_finds_rosenbrocks_minimum() {
+        let rosenbrock =
+            |x: &[f64]| Ok::<_, ()>((1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2));
+        let m = nelder_mead(rosenbrock, &[-1.2, 1.0], 0.5, 1e-14, 2000).unwrap();
+        assert!(
+            (m.x[0] - 1.0).abs() < 1e-4 && (m.x[1] - 1.0).abs() < 1e-4,
+            "{m:?}"
+        );
+        assert!(m.cost < 1e-8, "{m:?}");
+        assert!(m.evaluations < 2000, "{m:?}");
+    }
+
+    /// A separable quadratic in five dimensions: the minimiser (1, 2, 3, 4, 5) to 1e-4, and the
+    /// evaluation limit is honoured.
+    #[test]
+    fn nelder_mead_minimises_a_quadratic_and_stops_at_the_limit() {
+        let f = |x: &[f64]| {
+            Ok::<_, ()>(
+                x.iter()
+                    .enumerate()
+                    .map(|(i, v)| (i as f64 + 1.0) * (v - (i as f64 + 1.0)).powi(2))
+                    .sum(),
+            )
+        };
+        let m = nelder_mead(f, &[0.0; 5], 1.0, 1e-16, 5000).unwrap();
+        for (i, v) in m.x.iter().enumerate() {
+            assert!((v - (i as f64 + 1.0)).abs() < 1e-4, "{m:?}");
+        }
+        let short = nelder_mead(f, &[0.0; 5], 1.0, 1e-16, 20).unwrap();
+        // The limit is checked between iterations: at most one iteration (≤ n + 2 calls) over.
+        assert!(
+            short.evaluations >= 20 && short.evaluations <= 20 + 7,
+            "{short:?}"
+        );
+        assert!(short.cost < f(&[0.0; 5]).unwrap());
+    }
+
+    #[test]
+    fn fixed_names_must_be_fitted_parameters_and_leave_one_free() {
+        assert_eq!(free_parameters(&[]).unwrap(), (0..N).collect::<Vec<_>>());
+        let free = free_parameters(&["valve_overlap".into()]).unwrap();
+        assert_eq!(free, vec![0, 1, 2, 3, 4, 6]);
+        let e = free_parameters(&["valve_gain".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("fit.fixed") && e.contains("valve_gain") && e.contains("valve_overlap"),
+            "{e}"
+        );
+        let all: Vec<String> = PARAMETERS.iter().map(|p| p.0.to_string()).collect();
+        assert!(free_parameters(&all)
+            .unwrap_err()
+            .to_string()
+            .contains("at least one"));
+    }
 }
