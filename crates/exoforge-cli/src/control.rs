@@ -611,7 +611,7 @@ fn bandwidth(args: &BandwidthArgs) -> Result<Report, CliError> {
     );
     if let Some(path) = &args.report {
         let table = response_table.as_ref().unwrap_or(&report);
-        let html = bandwidth_html(&scenario, name, &results, table)?;
+        let html = bandwidth_html(&scenario, name, &results, table, &report.notes)?;
         report.files.push(Staged::text("--report", path, &html)?);
         report.note(format!("HTML report written to {}", path.display()));
     }
@@ -639,11 +639,16 @@ mod plot {
 
 use exoforge_present::escape;
 
-fn html_page(title: &str, body: &str) -> String {
+/// A report page: the title, the command's notes as a list, then `body`.
+fn html_page(title: &str, notes: &[String], body: &str) -> String {
+    let notes: String = notes
+        .iter()
+        .map(|n| format!("<li>{}</li>", escape(n)))
+        .collect();
     exoforge_present::page(
         title,
         &format!(
-            "<h1>{}</h1>\n{body}\n<p style=\"color:#777\">exoforge control — equations and definitions in docs/control.md</p>",
+            "<h1>{}</h1>\n<ul>{notes}</ul>\n{body}\n<p style=\"color:#777\">exoforge control — equations and definitions in docs/control.md</p>",
             escape(title)
         ),
     )
@@ -658,11 +663,6 @@ fn simulate_html(
 ) -> Result<String, CliError> {
     let sim = &scenario.simulator;
     let mut body = String::new();
-    body += "<ul>";
-    for n in notes {
-        body += &format!("<li>{}</li>", escape(n));
-    }
-    body += "</ul>";
     for run in runs {
         body += &format!("<h2>Experiment “{}”</h2>", escape(&run.name));
         body += &format!(
@@ -749,6 +749,7 @@ fn simulate_html(
     }
     Ok(html_page(
         &format!("{}: closed-loop simulation", scenario.name),
+        notes,
         &body,
     ))
 }
@@ -758,6 +759,7 @@ fn bandwidth_html(
     joint: &str,
     results: &[BandwidthResult],
     table: &Report,
+    notes: &[String],
 ) -> Result<String, CliError> {
     let mut body = table.html_table(|_| true);
     let smoothed: Vec<_> = results
@@ -803,6 +805,7 @@ fn bandwidth_html(
     body += "</figure>";
     Ok(html_page(
         &format!("{}: torque bandwidth of {joint}", scenario.name),
+        notes,
         &body,
     ))
 }
