@@ -32,8 +32,8 @@ enum ControlCommand {
     /// Torque bandwidth of one actuator on the fixed-output bench from a PRBS (Table III).
     Bandwidth(BandwidthArgs),
     /// Identify the hydraulic plant (dead times, Smith model gain, valve flow gain, rated flow
-    /// and overlap, the lines' pressure drop) so that the bench reproduces the file's [fit]
-    /// target bandwidths (Table III).
+    /// and overlap, the lines' pressure drop; those in [fit] fixed held) so that the bench
+    /// reproduces the file's [fit] target bandwidths (Table III).
     Fit(FitArgs),
 }
 
@@ -181,7 +181,15 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
         "fitted, for [actuator.{actuator}]: {}",
         fitted_values.join(", ")
     ));
-    report.metadata.insert("parameters".into(), json!(p));
+    // Keyed as in the scenario file (and as free_parameters names them).
+    let parameters: serde_json::Map<String, Value> = names
+        .iter()
+        .zip(p.values())
+        .map(|(name, value)| (name.to_string(), json!(value)))
+        .collect();
+    report
+        .metadata
+        .insert("parameters".into(), Value::Object(parameters));
     report.metadata.insert("cost".into(), json!(result.cost));
     report
         .metadata

@@ -343,6 +343,20 @@ mod tests {
         r
     }
 
+    /// The page's table: the kept rows only, cells as in the terminal, text escaped.
+    #[test]
+    fn html_table_keeps_the_chosen_rows_and_escapes() {
+        let mut r = sample();
+        r.push(vec![0.25.into(), "<b>&".into()]);
+        let html = r.html_table(|row| row[0] != Cell::Empty);
+        assert_eq!(
+            html,
+            "<div style=\"overflow-x: auto\"><table><tr><th>a_m</th><th>b</th></tr>\
+             <tr><td>1.5000</td><td>x,y</td></tr>\
+             <tr><td>0.2500</td><td>&lt;b&gt;&amp;</td></tr></table></div>"
+        );
+    }
+
     #[test]
     fn csv_quotes_and_json_keeps_types() {
         let r = sample();

@@ -129,19 +129,33 @@ fn without_config_the_commands_run_the_bundled_limpact_example() {
     for args in [
         vec!["control", "simulate", "--experiment", "slow"],
         vec!["control", "bandwidth", "--amplitudes-Nm", "10"],
+        vec![
+            "control",
+            "fit",
+            "--max-evaluations",
+            "5",
+            "--prbs-order",
+            "10",
+        ],
     ] {
         let bundled = json(&exoforge(&[&args[..], &["--format", "json"]].concat()));
         let file = json(&exoforge(
             &[&args[..], &["--config", &limpact, "--format", "json"]].concat(),
         ));
         assert_eq!(bundled["rows"], file["rows"], "{args:?}");
+        assert_eq!(
+            bundled["metadata"]["parameters"], file["metadata"]["parameters"],
+            "{args:?}"
+        );
         assert!(!bundled["rows"].as_array().unwrap().is_empty());
     }
     // A message about the bundled scenario names it.
     let o = exoforge(&["control", "simulate", "--experiment", "sideways"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("the file has: slow, fast"),
+        stderr(&o).contains(
+            "--experiment sideways: unknown in bundled data/examples/control_limpact_upper_limb.toml; it has: slow, fast"
+        ),
         "{}",
         stderr(&o)
     );
@@ -186,6 +200,9 @@ fn bandwidth_prints_table_iii_for_the_requested_amplitudes() {
     let page = std::fs::read_to_string(&html).unwrap();
     assert!(page.contains("phase") && page.matches("<svg").count() == 3);
     assert!(String::from_utf8_lossy(&o.stdout).contains("gain_dB"));
+    // The page has Table III's rows although the output is the response, and the notes.
+    assert!(page.contains("<th>paper_bandwidth_3dB_Hz</th>") && page.contains("<td>138.0000</td>"));
+    assert!(page.contains("<li>PRBS of order"));
 }
 
 fn refused(o: &Output, needles: &[&str]) {

@@ -113,7 +113,7 @@ pub fn simulate_scenario(
             .position(|e| e.name == name)
             .ok_or_else(|| {
                 StudyError::input(format!(
-                    "--experiment {name}: unknown; the file has: {}",
+                    "--experiment {name}: unknown in {source}; it has: {}",
                     scenario
                         .experiments
                         .iter()
@@ -189,7 +189,7 @@ pub fn bandwidth(
     let joint = match (joint, &plan) {
         (Some(name), _) => sim.joint_index(name).ok_or_else(|| {
             StudyError::input(format!(
-                "--joint {name}: unknown actuated joint; the file has: {}",
+                "--joint {name}: unknown actuated joint in {source}; it has: {}",
                 sim.joints()
                     .iter()
                     .map(|j| j.name.as_str())
@@ -263,9 +263,9 @@ pub struct PlantFit {
 /// LIMPACT example) against its `[fit]` targets (`core::control::fit`: Nelder–Mead over the
 /// logarithms of the [`exoforge_core::control::fit::PARAMETERS`] not listed in `[fit] fixed`:
 /// the effective delay, the Smith predictor's delay and gain, the valve's full scale, rated
-/// flow and overlap, the lines' pressure drop), searching with PRBS order `prbs_order` and 2 periods, at most
-/// `max_evaluations` experiments, from the file's values; verified with the file's PRBS.
-/// docs/control.md §5.1.
+/// flow and overlap, the lines' pressure drop), searching with PRBS order `prbs_order` and 2
+/// periods, at most `max_evaluations` experiments, from the file's values; verified with the
+/// file's PRBS. docs/control.md §5.1.
 pub fn fit_plant(
     path: Option<&Path>,
     prbs_order: u32,
