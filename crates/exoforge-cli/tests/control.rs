@@ -390,15 +390,18 @@ fn fit_reports_the_bandwidths_reached_against_the_targets() {
         r#"fixed = ["valve_overlap"]"#,
         r#"fixed = ["valve_gain"]"#,
     );
-    let o = exoforge(&["control", "fit", "--config", bad.to_str().unwrap()]);
-    refused(
-        &o,
-        &[
-            "fit.fixed",
-            "valve_gain",
-            "line_pressure_drop_at_rated_flow_Pa",
-        ],
-    );
+    // Every command that reads the file refuses its bad [fit] table.
+    for command in ["fit", "simulate"] {
+        let o = exoforge(&["control", command, "--config", bad.to_str().unwrap()]);
+        refused(
+            &o,
+            &[
+                "fit.fixed",
+                "valve_gain",
+                "line_pressure_drop_at_rated_flow_Pa",
+            ],
+        );
+    }
     // Without a [fit] table: exit 2 naming what is missing.
     let o = exoforge(&["control", "fit", "--config", &repo(KNEE)]);
     assert_eq!(o.status.code(), Some(2));

@@ -510,6 +510,17 @@ pub struct FitConfig {
     pub fixed: Vec<String>,
 }
 
+impl FitConfig {
+    /// Checks every target row and the `fixed` names, so that a bad `[fit]` table is refused
+    /// by every command that reads the file, not only by `control fit`.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        for (row, t) in self.targets.iter().enumerate() {
+            t.validate(row)?;
+        }
+        super::fit::free_parameters(&self.fixed).map(|_| ())
+    }
+}
+
 /// The weight-support linkage of Fig. 4 ([`super::weight_support`]).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -1092,6 +1103,9 @@ impl ControlConfig {
         let c = &self.control;
         let rate = Check::range("control.rate_Hz", c.rate_hz, 100.0, 1e5)?;
         let gravity = Check::vec3("gravity_mps2", self.gravity_mps2, 100.0)?;
+        if let Some(fit) = &self.fit {
+            fit.validate()?;
+        }
         let mut notes = Vec::new();
 
         // Actuators by type.

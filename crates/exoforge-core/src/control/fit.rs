@@ -278,7 +278,7 @@ pub fn fit(
 
 /// Indices into [`PARAMETERS`] of those not named in `fixed`; Err for an unknown name or if
 /// none is left.
-fn free_parameters(fixed: &[String]) -> Result<Vec<usize>, ControlError> {
+pub(crate) fn free_parameters(fixed: &[String]) -> Result<Vec<usize>, ControlError> {
     let names = || {
         PARAMETERS
             .iter()
