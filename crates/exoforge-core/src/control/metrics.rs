@@ -90,7 +90,7 @@ pub fn tracking_metrics(
 ) -> (Vec<MoveMetrics>, Vec<JointMetrics>) {
     let t = &log.time_s;
     let n_joints = log.joint_names.len();
-    let error = |j: usize, k: usize| log.data[j][1][k] - log.data[j][0][k];
+    let error = |j: usize, k: usize| log.tracking_error_rad(j, k);
     let index_at = |time: f64| t.partition_point(|&x| x < time - 1e-12);
     let moves = &schedule.moves;
     let mut per_move = Vec::with_capacity(moves.len());

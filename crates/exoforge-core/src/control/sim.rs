@@ -251,6 +251,12 @@ impl SimulationLog {
         &self.data[joint][channel]
     }
 
+    /// Tracking error of joint `joint` at record `k` (rad), e = q_ref − q: the sign of Otten et
+    /// al. (2015) §V-B, positive while the joint lags a rising reference ([`super::metrics`]).
+    pub fn tracking_error_rad(&self, joint: usize, k: usize) -> f64 {
+        self.data[joint][1][k] - self.data[joint][0][k]
+    }
+
     fn record(&mut self, st: &SimState, sim: &Simulator) {
         if self.time_s.len() >= self.capacity || !st.tick.is_multiple_of(self.record_every as u64) {
             return;
