@@ -693,19 +693,16 @@ fn simulate_html(
             .enumerate()
             .map(|(j, joint)| plot::Series {
                 label: joint.name.clone(),
-                points: log
-                    .time_s
-                    .iter()
-                    .zip(log.channel(j, 0).iter().zip(log.channel(j, 1)))
+                points: (0..log.len())
                     .step_by(stride)
-                    .map(|(t, (q, r))| (*t, 1e3 * (q - r)))
+                    .map(|k| (log.time_s[k], 1e3 * log.tracking_error_rad(j, k)))
                     .collect(),
                 color: &plot::COLORS[j % plot::COLORS.len()],
             })
             .collect();
         body += "<figure>";
         body += &plot::lines(
-            &format!("{}: tracking error q − q_ref (every joint)", run.name),
+            &format!("{}: tracking error q_ref − q (every joint)", run.name),
             "time (s)",
             "error (mrad)",
             &errors,

@@ -84,7 +84,7 @@ fn simulate_writes_the_time_series_as_csv_with_units_and_an_html_report() {
     // (the output's rows without --series) although the output is the time series.
     assert!(page.starts_with("<!DOCTYPE html>"));
     assert_eq!(page.matches("<svg").count(), 3);
-    assert!(page.contains("reference vs response") && page.contains("tracking error q − q_ref"));
+    assert!(page.contains("reference vs response") && page.contains("tracking error q_ref − q"));
     assert!(
         page.contains("<td>tracking_error_mrad</td>")
             && page.contains("<td>rms_joint_torque_Nm</td>")
