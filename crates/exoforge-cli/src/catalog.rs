@@ -11,8 +11,8 @@ use clap::{Args, Subcommand};
 use exoforge_study::catalog::CatalogChoice;
 use exoforge_study::catalog_db::fields::{display_value, FieldType};
 use exoforge_study::catalog_db::{
-    fields_from_toml, Catalog, CatalogError, Category, Entry, Filter, ImportOptions, Query,
-    ResetMode, Selection, Value,
+    Catalog, CatalogError, Category, Entry, Filter, ImportOptions, Query, ResetMode, Selection,
+    Value,
 };
 use serde_json::json;
 use std::io::IsTerminal;
@@ -20,14 +20,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 impl From<CatalogError> for CliError {
+    /// As the study classifies it (input or internal).
     fn from(e: CatalogError) -> Self {
-        let msg = e.to_string();
-        let msg = msg.trim_end().to_string();
-        if e.is_input() {
-            CliError::input(msg)
-        } else {
-            CliError::internal(msg)
-        }
+        exoforge_study::StudyError::from(e).into()
     }
 }
 
@@ -243,24 +238,8 @@ fn pairs(items: &[String], flag: &str) -> Result<Vec<(String, String)>, CliError
         .collect()
 }
 
-fn selections(kind: Option<&str>) -> Result<Vec<Selection>, CliError> {
-    Ok(match kind {
-        Some(k) => {
-            let s = Selection::parse_list(k)?;
-            if s.is_empty() {
-                return Err(CliError::input("--kind: empty"));
-            }
-            s
-        }
-        None => Vec::new(),
-    })
-}
-
 fn query(kind: Option<&str>, filter: Option<&str>) -> Result<Query, CliError> {
-    Ok(Query {
-        selections: selections(kind)?,
-        filter: filter.map(Filter::parse).transpose()?,
-    })
+    Ok(exoforge_study::catalog::query(kind, filter)?)
 }
 
 fn cell(v: &Value) -> Cell {
@@ -501,46 +480,16 @@ fn quote(s: &str) -> String {
 }
 
 fn add(cat: &mut Catalog, a: &AddArgs) -> Result<Report, CliError> {
-    let selection = a.kind.as_deref().map(Selection::parse).transpose()?;
-    let mut fields: Vec<(String, String)> = Vec::new();
-    let mut context = "add".to_string();
-    if let Some(path) = &a.from {
-        let text = exoforge_study::io::input::read_text(path)
-            .map_err(|e| CliError::input(format!("--from {e}")))?;
-        let name = path.display().to_string();
-        fields = fields_from_toml(&text, &name)?;
-        context = format!("add --from {name}");
-    }
-    for (k, v) in pairs(&a.set, "--set")? {
-        fields.retain(|(f, _)| *f != k);
-        fields.push((k, v));
-    }
-    if fields.is_empty() {
-        return Err(CliError::input(
-            "add: nothing to add: pass --from part.toml and/or --set FIELD=VALUE",
-        ));
-    }
-    let part = cat.add_fields(selection.as_ref(), &fields, &context)?;
+    let set = pairs(&a.set, "--set")?;
+    let part = exoforge_study::catalog::add_part(cat, a.kind.as_deref(), a.from.as_deref(), set)?;
     show(cat, &cat.get(part.key())?, "Added ")
-}
-
-fn delimiter(text: &str) -> Result<u8, CliError> {
-    match text {
-        "tab" | "\\t" | "\t" => Ok(b'\t'),
-        t if t.len() == 1 && t.is_ascii() && t != "\"" && t != "\n" && t != "\r" => {
-            Ok(t.as_bytes()[0])
-        }
-        _ => Err(CliError::input(format!(
-            "--delimiter {text:?}: must be one ASCII character (',', ';', '|') or 'tab'"
-        ))),
-    }
 }
 
 fn import(cat: &mut Catalog, a: &ImportArgs) -> Result<Report, CliError> {
     let selection = a.kind.as_deref().map(Selection::parse).transpose()?;
     let opts = ImportOptions {
         selection,
-        delimiter: delimiter(&a.delimiter)?,
+        delimiter: exoforge_study::catalog::delimiter(&a.delimiter)?,
         decimal_comma: a.decimal_comma,
         defaults: pairs(&a.defaults, "--default")?,
         replace: a.replace,

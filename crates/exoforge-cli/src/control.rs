@@ -9,13 +9,13 @@
 //!   Table III, at the amplitudes of `--amplitudes-Nm`; `--report` writes Bode plots.
 
 use crate::error::CliError;
-use crate::report::{Cell, Report, Staged};
+use crate::report::{Cell, Report, Staged, Table};
 use clap::{Args, Subcommand};
+use exoforge_present::tables::control::{self as tables, fmt_list};
 use exoforge_study::core::control::config::{ExperimentRun, Scenario};
 use exoforge_study::core::control::fit::PARAMETERS;
 use exoforge_study::core::control::ident::BandwidthResult;
-use exoforge_study::core::control::metrics::{GravityResidual, JointMetrics};
-use exoforge_study::core::control::sim::CHANNELS;
+use exoforge_study::core::control::metrics::GravityResidual;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -197,71 +197,16 @@ fn fit(args: &FitArgs) -> Result<Report, CliError> {
     Ok(report)
 }
 
-/// Paper values of Table V (Otten et al. 2015, the "Sim" columns), joints 1–4, for the notes.
-const PAPER_SIM_TABLE_V: [(&str, [[f64; 4]; 2]); 5] = [
-    (
-        "tracking_error_mrad",
-        [[22.0, 10.0, 3.0, 3.0], [33.0, 56.0, 20.0, 22.0]],
-    ),
-    (
-        "overshoot_pct",
-        [[0.0, 0.0, 0.0, 0.0], [1.0, 4.0, 0.0, 0.0]],
-    ),
-    (
-        "static_error_mrad",
-        [[0.0, 2.0, 2.0, 3.0], [2.0, 2.0, 2.0, 3.0]],
-    ),
-    (
-        "settling_time_ms",
-        [[131.0, 0.0, 0.0, 0.0], [50.0, 290.0, 30.0, 15.0]],
-    ),
-    (
-        "coupling_error_mrad",
-        [[4.0, 9.0, 4.0, 4.0], [24.0, 25.0, 20.0, 15.0]],
-    ),
-];
-
-/// "From joint" of Table V, Sim columns (slow, fast).
-const PAPER_COUPLING_FROM: [[u8; 4]; 2] = [[3, 3, 2, 1], [3, 3, 2, 2]];
-
-fn metric_rows(m: &JointMetrics) -> [(&'static str, Cell); 6] {
-    [
-        ("tracking_error_mrad", (1e3 * m.tracking_error_rad).into()),
-        ("overshoot_pct", m.overshoot_pct.into()),
-        ("static_error_mrad", (1e3 * m.static_error_rad).into()),
-        (
-            "settling_time_ms",
-            m.settling_time_s
-                .map_or(Cell::Text("N.A.".into()), |s| Cell::Number(1e3 * s)),
-        ),
-        (
-            "coupling_error_mrad",
-            m.coupling_error_rad.map(|c| 1e3 * c).into(),
-        ),
-        (
-            "coupling_from_joint",
-            m.coupling_from.clone().map_or(Cell::Empty, Cell::Text),
-        ),
-    ]
-}
-
 fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
-    let exoforge_study::control::ControlRun {
-        scenario,
-        runs,
-        rms_joint_torque_nm: rms,
-        rms_joint_torque_without_support_nm: rms_unsupported,
-        gravity,
-    } = exoforge_study::control::simulate(
+    let run = exoforge_study::control::simulate(
         args.config.as_deref(),
         args.experiment.as_deref(),
         args.force,
     )?;
-    let sim = &scenario.simulator;
     let every = match args.series_interval_s {
         None => 1,
         Some(s) if s.is_finite() && s > 0.0 => {
-            ((s * sim.control_rate_hz()).round() as usize).max(1)
+            ((s * run.scenario.simulator.control_rate_hz()).round() as usize).max(1)
         }
         Some(s) => {
             return Err(CliError::input(format!(
@@ -269,222 +214,28 @@ fn simulate(args: &SimulateArgs) -> Result<Report, CliError> {
             )))
         }
     };
-    let joints: Vec<String> = sim.joints().iter().map(|j| j.name.clone()).collect();
-    let metrics = metrics_report(&scenario, &runs, &rms);
-    let (mut report, series_metrics) = if !args.series {
-        (metrics, None)
+    let metrics = tables::metrics(&run);
+    let (table, series_metrics) = if args.series {
+        (tables::series(&run, every), Some(metrics))
     } else {
-        let mut columns = vec!["experiment".to_string(), "time_s".to_string()];
-        for (j, name) in joints.iter().enumerate() {
-            let unit = sim.joints()[j].actuator.command_unit();
-            for ch in CHANNELS {
-                let ch = if ch == "command" {
-                    format!("command_{unit}")
-                } else {
-                    ch.to_string()
-                };
-                columns.push(format!("{name}_{ch}"));
-            }
-        }
-        let mut r = Report::new(
-            format!("{}: closed-loop time series", scenario.name),
-            columns,
-        );
-        for run in &runs {
-            let log = &run.log;
-            for k in (0..log.len()).step_by(every) {
-                let mut row = Vec::with_capacity(2 + 7 * joints.len());
-                row.push(run.name.clone().into());
-                row.push(log.time_s[k].into());
-                for d in &log.data {
-                    for channel in d {
-                        row.push(channel[k].into());
-                    }
-                }
-                r.push(row);
-            }
-        }
-        (r, Some(metrics))
+        (metrics, None)
     };
-    for n in &scenario.notes {
-        report.note(n.clone());
-    }
-    report.note(format!(
-        "controller {} Hz, mode {:?}; angles rad, torques N·m (tau_ref = outer-loop reference, tau_meas = spring-deflection sensor, tau_joint = torque on the joint)",
-        sim.control_rate_hz(),
-        sim.mode()
-    ));
-    for run in &runs {
-        report.note(match &run.outcome.trip {
-            None => format!(
-                "{}: {:.2} s, no safety stop",
-                run.name,
-                run.log.time_s.last().copied().unwrap_or(0.0)
-            ),
-            Some(t) => format!("{}: {t}", run.name),
-        });
-        let line = run
-            .metrics
-            .iter()
-            .map(|m| {
-                format!(
-                    "{} {:.1} mrad / {:+.1} % / {:.2} mrad / {} / {}",
-                    m.joint,
-                    1e3 * m.tracking_error_rad,
-                    m.overshoot_pct,
-                    1e3 * m.static_error_rad,
-                    m.settling_time_s
-                        .map_or("N.A.".to_string(), |s| format!("{:.0} ms", 1e3 * s)),
-                    m.coupling_error_rad.map_or("-".to_string(), |c| format!(
-                        "coupling {:.1} mrad from {}",
-                        1e3 * c,
-                        m.coupling_from.as_deref().unwrap_or("-")
-                    ))
-                )
-            })
-            .collect::<Vec<_>>()
-            .join("; ");
-        report.note(format!(
-            "{} (tracking / overshoot / static / settling 2 mrad / coupling): {line}",
-            run.name
-        ));
-    }
-    if joints.len() == 4 {
-        report.note("paper, Table V 'Sim' (joints 1–4): slow tracking 22/10/3/3 mrad, fast 33/56/20/22 mrad; comparison and reasons for the differences in docs/control.md");
-    }
-    if let Some(g) = &gravity {
-        for r in g {
-            report.note(format!(
-                "gravity check at {:?} rad: load {} N·m, residual RMS {} N·m, drift {} mrad (zero-impedance, {} s)",
-                r.pose_rad.iter().map(|v| (v * 1e3).round() / 1e3).collect::<Vec<_>>(),
-                fmt_list(&r.gravity_torque_nm, 2),
-                fmt_list(&r.residual_nm, 4),
-                fmt_list(&r.drift_rad.iter().map(|d| 1e3 * d).collect::<Vec<_>>(), 2),
-                scenario.gravity_check.as_ref().map_or(0.0, |g| g.1)
-            ));
-        }
-    }
-    report.metadata.insert(
-        "experiments".into(),
-        Value::Array(
-            runs.iter()
-                .map(|r| {
-                    json!({
-                        "name": r.name,
-                        "outcome": r.outcome,
-                        "metrics": r.metrics,
-                        "moves": r.moves,
-                    })
-                })
-                .collect(),
-        ),
-    );
-    if let Some(g) = &gravity {
-        report.metadata.insert("gravity_check".into(), json!(g));
-    }
-    if let Some(w) = &scenario.weight_support {
-        let relief = match &rms_unsupported {
-            None => {
-                report.note(format!(
-                    "weight support on the base: it carries {:.1} N of the exoskeleton and arm (the wearer's shoulder no longer does); the motors' torques are unchanged",
-                    w.force_n
-                ));
-                Value::Null
-            }
-            Some(bare) => {
-                for ((run, with), without) in runs.iter().zip(&rms).zip(bare) {
-                    report.note(format!(
-                        "{}: RMS joint torque without → with the weight support (N·m): {}",
-                        run.name,
-                        with.iter()
-                            .zip(without)
-                            .zip(&joints)
-                            .map(|((a, b), n)| format!("{n} {b:.2} → {a:.2}"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ));
-                }
-                json!(bare)
-            }
-        };
-        report.metadata.insert(
-            "weight_support".into(),
-            json!({"linkage": w, "rms_joint_torque_without_support_Nm": relief,
-                   "rms_joint_torque_Nm": rms}),
-        );
-    }
-    let (n_mb, span, n_sub) = sim.integration_steps();
-    report.metadata.insert(
-        "integration".into(),
-        json!({"multibody_steps_per_sample": n_mb, "samples_per_multibody_step": span,
-               "actuator_substeps_per_multibody_step": n_sub, "multibody_step_s": sim.multibody_step_s()}),
-    );
+    let mut report = Report::from(table);
+    report.notes = tables::simulate_notes(&run);
+    report.metadata = tables::simulate_metadata(&run);
     if let Some(path) = &args.report {
-        let table = series_metrics.as_ref().unwrap_or(&report);
-        let html = simulate_html(&scenario, &runs, table, &report.notes, gravity.as_deref())?;
+        let table = series_metrics.as_ref().unwrap_or(&report.table);
+        let html = simulate_html(
+            &run.scenario,
+            &run.runs,
+            table,
+            &report.notes,
+            run.gravity.as_deref(),
+        )?;
         report.files.push(Staged::text("--report", path, &html)?);
         report.note(format!("HTML report written to {}", path.display()));
     }
     Ok(report)
-}
-
-/// The Table V metrics of each run, one row per metric (and the RMS joint torque), with the
-/// paper's simulated values beside a four-joint scenario's slow and fast runs.
-fn metrics_report(scenario: &Scenario, runs: &[ExperimentRun], rms: &[Vec<f64>]) -> Report {
-    let joints: Vec<String> = scenario
-        .simulator
-        .joints()
-        .iter()
-        .map(|j| j.name.clone())
-        .collect();
-    let paper_columns = joints.len() == 4;
-    let mut columns = vec!["experiment".to_string(), "metric".to_string()];
-    columns.extend(joints.iter().cloned());
-    if paper_columns {
-        columns.extend((1..=4).map(|j| format!("paper_sim_joint{j}")));
-    }
-    let mut r = Report::new(
-        format!(
-            "{}: Table V metrics (Otten et al. 2015 layout)",
-            scenario.name
-        ),
-        columns,
-    );
-    for (run, rms) in runs.iter().zip(rms) {
-        let mut row: Vec<Cell> = vec![run.name.clone().into(), "rms_joint_torque_Nm".into()];
-        row.extend(rms.iter().map(|v| Cell::from(*v)));
-        if paper_columns {
-            row.extend((0..4).map(|_| Cell::Empty));
-        }
-        r.push(row);
-        let per_joint: Vec<_> = run.metrics.iter().map(metric_rows).collect();
-        for k in 0..6 {
-            let mut row = vec![run.name.clone().into()];
-            let name = per_joint.first().map_or("", |rows| rows[k].0);
-            row.push(name.into());
-            row.extend(per_joint.iter().map(|rows| rows[k].1.clone()));
-            if paper_columns {
-                let speed = match run.name.as_str() {
-                    "slow" => Some(0),
-                    "fast" => Some(1),
-                    _ => None,
-                };
-                let paper = PAPER_SIM_TABLE_V.iter().find(|p| p.0 == name);
-                #[allow(clippy::needless_range_loop)]
-                for j in 0..4 {
-                    row.push(match (speed, paper) {
-                        (Some(s), Some(p)) => p.1[s][j].into(),
-                        (Some(s), None) if name == "coupling_from_joint" => {
-                            format!("joint{}", PAPER_COUPLING_FROM[s][j]).into()
-                        }
-                        _ => Cell::Empty,
-                    });
-                }
-            }
-            r.push(row);
-        }
-    }
-    r
 }
 
 /// Table III's layout: per PRBS amplitude, the −3 dB and −90° bandwidths, the mean coherence
@@ -517,16 +268,6 @@ fn table_iii_report(scenario: &str, joint: &str, results: &[BandwidthResult]) ->
         ]);
     }
     r
-}
-
-fn fmt_list(v: &[f64], digits: usize) -> String {
-    format!(
-        "[{}]",
-        v.iter()
-            .map(|x| format!("{x:.digits$}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    )
 }
 
 /// Table III of Otten et al. (2015): amplitude (N·m), −3 dB (Hz), −90° (Hz).
@@ -660,7 +401,7 @@ fn html_page(title: &str, notes: &[String], body: &str) -> String {
 fn simulate_html(
     scenario: &Scenario,
     runs: &[ExperimentRun],
-    metrics: &Report,
+    metrics: &Table,
     notes: &[String],
     gravity: Option<&[GravityResidual]>,
 ) -> Result<String, CliError> {

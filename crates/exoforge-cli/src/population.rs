@@ -9,19 +9,18 @@
 //! statistics; `exoforge population merge PARTS…` prints the statistics of the whole.
 
 use crate::error::CliError;
-use crate::report::{Cell, Report, Staged};
+use crate::report::{Report, Staged};
 use clap::{Args, Subcommand, ValueEnum};
+use exoforge_present::tables::population as tables;
 use exoforge_study::core::anthropometry::{BspModel, Sex};
 use exoforge_study::core::gait::phases::DynamicsMode;
 use exoforge_study::core::population::coverage::Capability;
 use exoforge_study::core::population::sample::Sampling;
-use exoforge_study::core::population::stats::{Accumulator, GroupStats, Summary};
+use exoforge_study::core::population::stats::{Accumulator, GroupStats};
 use exoforge_study::core::population::{metrics, SubjectResult, METRIC_NAMES};
-use exoforge_study::io::population_data::read_subjects;
-use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
-    fitted_model, merge_files, run_population, PercentileAccuracy, PopulationPart, PopulationSetup,
-    RowWriter, SexChoice, Shard, SubjectSource, BATCH,
+    merge_files, run_population, PopulationPart, PopulationSetup, RowWriter, SexChoice, Shard,
+    SubjectRequest, BATCH,
 };
 use exoforge_study::{ExoSpec, MotionSpec, Study, StudyError, StudyOptions};
 use serde_json::{json, Value};
@@ -184,65 +183,25 @@ fn setup(args: &PopulationArgs) -> Result<PopulationSetup, CliError> {
     Ok(PopulationSetup::new(&study, model)?)
 }
 
-fn source(args: &PopulationArgs, notes: &mut Vec<String>) -> Result<SubjectSource, CliError> {
-    match (&args.subjects, args.sample) {
-        (Some(path), None) => {
-            let f = read_subjects(path, args.group_by.as_deref(), args.skip_invalid)
-                .map_err(|e| CliError::input(e.to_string()))?;
-            notes.push(format!(
-                "subjects: {} from {}{}",
-                f.subjects.len(),
-                path.display(),
-                if f.skipped.is_empty() {
-                    String::new()
-                } else {
-                    format!(
-                        "; {} invalid row(s) skipped (lines {})",
-                        f.skipped.len(),
-                        f.skipped
-                            .iter()
-                            .map(|r| r.line.to_string())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
-                }
-            ));
-            Ok(SubjectSource::Listed(f.subjects))
-        }
-        (None, Some(n)) => {
-            if args.group_by.is_some() {
-                return Err(CliError::input(
-                    "--group-by applies to a --subjects file; sampled subjects are grouped by sex",
-                ));
-            }
-            if n == 0 {
-                return Err(CliError::input("--sample 0: give at least one subject"));
-            }
-            let sampling = match args.sampling {
-                SamplingArg::Lognormal => Sampling::LogNormal,
-                SamplingArg::Empirical => Sampling::Empirical,
-            };
-            let sexes = match args.sex {
-                SexArg::Both => SexChoice::Both,
-                SexArg::Male => SexChoice::Male,
-                SexArg::Female => SexChoice::Female,
-            };
-            let (model, mut fit_notes) = fitted_model(
-                sexes,
-                args.source == SourceArg::Ansur,
-                args.male_share,
-                sampling,
-            )?;
-            notes.append(&mut fit_notes);
-            notes.push(format!("sampled {n} subjects, seed {}", args.seed));
-            Ok(SubjectSource::Sampled {
-                model,
-                count: n,
-                seed: args.seed,
-            })
-        }
-        (None, None) => Err(CliError::input("give --subjects FILE.csv or --sample N")),
-        (Some(_), Some(_)) => Err(CliError::input("give --subjects or --sample, not both")),
+/// The subjects the arguments name.
+fn subjects(args: &PopulationArgs) -> SubjectRequest<'_> {
+    SubjectRequest {
+        subjects: args.subjects.as_deref(),
+        group_by: args.group_by.as_deref(),
+        skip_invalid: args.skip_invalid,
+        sample: args.sample,
+        seed: args.seed,
+        sexes: match args.sex {
+            SexArg::Both => SexChoice::Both,
+            SexArg::Male => SexChoice::Male,
+            SexArg::Female => SexChoice::Female,
+        },
+        ansur_women: args.source == SourceArg::Ansur,
+        male_share: args.male_share,
+        sampling: match args.sampling {
+            SamplingArg::Lognormal => Sampling::LogNormal,
+            SamplingArg::Empirical => Sampling::Empirical,
+        },
     }
 }
 
@@ -256,19 +215,28 @@ fn parse_sex(s: &str) -> Result<Sex, CliError> {
     }
 }
 
-/// The actuator set, if one is given.
+/// The actuator set, if one is given: `--actuators FILE` (JSON) or `--actuators-for
+/// SEX,STATURE_M,MASS_KG`.
 fn capability(
     args: &PopulationArgs,
     setup: &PopulationSetup,
 ) -> Result<Option<Capability>, CliError> {
-    let cap = match (&args.actuators, &args.actuators_for) {
-        (None, None) => return Ok(None),
-        (Some(_), Some(_)) => {
-            return Err(CliError::input(
-                "give --actuators or --actuators-for, not both",
-            ))
+    let given = match &args.actuators {
+        None => None,
+        Some(path) => {
+            let text = exoforge_study::io::input::read_text(path)
+                .map_err(|e| CliError::input(format!("--actuators {e}")))?;
+            let v: Value = serde_json::from_str(&text)
+                .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+            Some(
+                exoforge_study::population::capability_from_json(&v)
+                    .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?,
+            )
         }
-        (None, Some(text)) => {
+    };
+    let for_person = match &args.actuators_for {
+        None => None,
+        Some(text) => {
             let parts: Vec<&str> = text.split(',').collect();
             let [sex, h, m] = parts[..] else {
                 return Err(CliError::input(format!(
@@ -280,22 +248,16 @@ fn capability(
                     CliError::input(format!("--actuators-for '{text}': '{v}' is not a number"))
                 })
             };
-            let sex = parse_sex(sex)?;
-            setup
-                .capability_for(sex, num(h)?, num(m)?)
-                .map_err(|e| CliError::input(format!("--actuators-for: {e}")))?
-        }
-        (Some(path), None) => {
-            let text = exoforge_study::io::input::read_text(path)
-                .map_err(|e| CliError::input(format!("--actuators {e}")))?;
-            let v: Value = serde_json::from_str(&text)
-                .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
-            exoforge_study::population::capability_from_json(&v)
-                .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?
+            Some((parse_sex(sex)?, num(h)?, num(m)?))
         }
     };
-    cap.validate().map_err(CliError::input)?;
-    Ok(Some(cap))
+    exoforge_study::population::capability(setup, given, for_person).map_err(|e| {
+        match &args.actuators {
+            Some(path) => e.context(&path.display().to_string()),
+            None => e,
+        }
+        .into()
+    })
 }
 
 /// The per-subject rows, written to a staged file (renamed into place when the run succeeds):
@@ -406,7 +368,7 @@ pub fn run(args: &PopulationArgs) -> Result<Report, CliError> {
     let started = std::time::Instant::now();
     let setup = setup(args)?;
     let mut notes = setup.notes.clone();
-    let source = source(args, &mut notes)?;
+    let source = subjects(args).source(&mut notes)?;
     let cap = capability(args, &setup)?;
     let mut stream = args.stream.as_deref().map(Stream::open).transpose()?;
     let in_shard = {
@@ -441,7 +403,7 @@ pub fn run(args: &PopulationArgs) -> Result<Report, CliError> {
     let mut part = run.part;
     part.notes = notes;
     let elapsed = started.elapsed().as_secs_f64();
-    let mut report = statistics_report(&part, args.coverage);
+    let mut report = Report::from(tables::statistics(&part, args.coverage));
     if let Some(s) = stream {
         report.files.push(s.finish()?);
     }
@@ -494,7 +456,7 @@ fn run_merge(args: &MergeArgs) -> Result<Report, CliError> {
     check_coverage(args.coverage)?;
     let paths: Vec<&Path> = args.parts.iter().map(PathBuf::as_path).collect();
     let part = merge_files(&paths)?;
-    let mut report = statistics_report(&part, args.coverage);
+    let mut report = Report::from(tables::statistics(&part, args.coverage));
     report.note(format!(
         "merged {} part(s) of {} subjects (study fingerprint {})",
         paths.len(),
@@ -506,58 +468,6 @@ fn run_merge(args: &MergeArgs) -> Result<Report, CliError> {
         report.files.push(Staged::text("--report", path, &html)?);
     }
     Ok(report)
-}
-
-/// The statistics table, notes and metadata of a run or of merged parts.
-fn statistics_report(part: &PopulationPart, target: f64) -> Report {
-    let mut ps = PERCENTILES.to_vec();
-    ps.push(target);
-    let summary = part.summary(&ps, target);
-    let mut report = tables_report(&summary, target);
-    report.notes.extend(part.notes.iter().cloned());
-    report.note(match summary.percentile_accuracy {
-        PercentileAccuracy::Exact => {
-            "percentiles exact: linear interpolation between order statistics (type 7)".to_string()
-        }
-        PercentileAccuracy::Sketch { relative_accuracy } => format!(
-            "percentiles from a DDSketch (mergeable quantile sketch) of relative accuracy {relative_accuracy}: each within {} % of the exact type-7 percentile (exact up to {} values per group in one run, and in a merge of shards of at most {} values per group each)",
-            100.0 * relative_accuracy,
-            exoforge_study::core::population::stats::EXACT_CAP,
-            exoforge_study::core::population::stats::FILE_EXACT_CAP
-        ),
-    });
-    let by_similarity = part.stats.by_similarity;
-    report.note(format!(
-        "torques: {by_similarity} of {} subjects by the similarity law τ = μλ(τs + λτi) from one RNEA reference person per table (exact up to rounding; docs/population.md), the rest by their own RNEA",
-        summary.subjects
-    ));
-    report
-        .metadata
-        .insert("subjects_by_similarity".into(), json!(by_similarity));
-    report.metadata.insert(
-        "percentile_accuracy".into(),
-        serde_json::to_value(summary.percentile_accuracy).expect("serializes"),
-    );
-    if let Some(cr) = &summary.coverage {
-        report.note(format!(
-            "coverage of the actuator set: {:.2} % of {} subjects (95 % Wilson CI {:.2}–{:.2} %); binding check: {}; scale the whole set by {:.3} to cover {:.0} %",
-            100.0 * cr.share,
-            cr.n,
-            100.0 * cr.ci95_low,
-            100.0 * cr.ci95_high,
-            cr.binding_check.as_deref().unwrap_or("none (all covered)"),
-            cr.scale_for_target,
-            100.0 * cr.target_share
-        ));
-    }
-    if let Some(c) = coverage_json(part, &summary) {
-        report.metadata.insert("coverage".into(), c);
-    }
-    report
-        .metadata
-        .insert("subjects".into(), json!(summary.subjects));
-    report.metadata.insert("shard".into(), shard_json(part));
-    report
 }
 
 /// Metrics shown as histograms in the HTML report.
@@ -619,77 +529,4 @@ fn html_report(part: &PopulationPart, report: &Report) -> String {
     body += "<h2>Statistics</h2>";
     body += &report.html_table(|_| true);
     exoforge_present::page("Exoforge population", &body)
-}
-
-/// Tables 8–9 layout: a block of rows per group (mean, SD, min, max, percentiles), one column
-/// per metric; then the covering requirement and the paper's max + SD rule per metric.
-/// `summary` has the percentiles [`PERCENTILES`] and then `target`.
-fn tables_report(summary: &exoforge_study::population::PopulationSummary, target: f64) -> Report {
-    let mut columns = vec!["group".to_string(), "statistic".to_string()];
-    columns.extend(METRIC_NAMES.iter().map(|s| s.to_string()));
-    let mut r = Report::new(
-        "Population requirements per group (kavalieros2022 Tables 8–9 layout)",
-        columns,
-    );
-    let mut stats_json = serde_json::Map::new();
-    let blocks = summary
-        .groups
-        .iter()
-        .map(|(k, v)| (k.as_str(), v))
-        .chain([("all", &summary.all)]);
-    for (name, sums) in blocks {
-        let sums: &Vec<Summary> = sums;
-        let mut rows: Vec<(String, Vec<f64>)> = vec![
-            ("N".into(), sums.iter().map(|s| s.n as f64).collect()),
-            ("mean".into(), sums.iter().map(|s| s.mean).collect()),
-            ("SD".into(), sums.iter().map(|s| s.sd).collect()),
-            ("min".into(), sums.iter().map(|s| s.min).collect()),
-            ("max".into(), sums.iter().map(|s| s.max).collect()),
-        ];
-        for (k, p) in PERCENTILES.iter().enumerate() {
-            rows.push((
-                format!("P{}", (p * 100.0).round()),
-                sums.iter().map(|s| s.percentiles[k]).collect(),
-            ));
-        }
-        rows.push((
-            format!("covering P{}", target * 100.0),
-            sums.iter()
-                .map(|s| s.percentiles[PERCENTILES.len()])
-                .collect(),
-        ));
-        rows.push((
-            "paper rule max + SD".into(),
-            sums.iter().map(|s| s.max + s.sd).collect(),
-        ));
-        let mut gj = serde_json::Map::new();
-        for (stat, values) in &rows {
-            let mut row: Vec<Cell> = vec![name.into(), stat.as_str().into()];
-            // A count is printed as a whole number.
-            row.extend(values.iter().map(|&v| {
-                if stat == "N" {
-                    Cell::Integer(v as i64)
-                } else {
-                    Cell::from(v)
-                }
-            }));
-            r.push(row);
-            gj.insert(
-                stat.clone(),
-                Value::Object(
-                    METRIC_NAMES
-                        .iter()
-                        .zip(values)
-                        .map(|(k, v)| ((*k).to_string(), json!(v)))
-                        .collect(),
-                ),
-            );
-        }
-        stats_json.insert(name.to_string(), Value::Object(gj));
-    }
-    r.note(format!("covering P{}: the smallest value of each requirement met by that share of the group (marginal, per metric; a set covering every metric at once needs the coverage scale below); paper rule: the group maximum + one SD (kavalieros2022 §3, for comparison)", target * 100.0));
-    r.note("SD: sample SD (n − 1); mean from a compensated (Neumaier) sum, SD by Welford / Chan et al.");
-    r.metadata
-        .insert("statistics".into(), Value::Object(stats_json));
-    r
 }

@@ -3,7 +3,6 @@
 
 use crate::error::CliError;
 use clap::ValueEnum;
-use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -13,201 +12,50 @@ pub enum Format {
     Csv,
 }
 
-/// One cell: a number (printed with `digits` significant decimals in tables) or text.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Cell {
-    Number(f64),
-    Integer(i64),
-    Text(String),
-    Empty,
-}
+pub use exoforge_present::table::{Cell, Table};
 
-impl From<f64> for Cell {
-    fn from(v: f64) -> Self {
-        Cell::Number(v)
-    }
-}
-impl From<Option<f64>> for Cell {
-    fn from(v: Option<f64>) -> Self {
-        v.map_or(Cell::Empty, Cell::Number)
-    }
-}
-impl From<&str> for Cell {
-    fn from(v: &str) -> Self {
-        Cell::Text(v.to_string())
-    }
-}
-impl From<String> for Cell {
-    fn from(v: String) -> Self {
-        Cell::Text(v)
-    }
-}
-impl From<usize> for Cell {
-    fn from(v: usize) -> Self {
-        Cell::Integer(v as i64)
-    }
-}
-
-impl Cell {
-    fn csv(&self) -> String {
-        match self {
-            // Shortest round-trip form; exponent notation for very small or large magnitudes.
-            Cell::Number(v) if *v != 0.0 && (v.abs() < 1e-6 || v.abs() >= 1e15) => format!("{v:e}"),
-            Cell::Number(v) => format!("{v}"),
-            Cell::Integer(v) => v.to_string(),
-            Cell::Text(s) => s.clone(),
-            Cell::Empty => String::new(),
-        }
-    }
-    fn table(&self) -> String {
-        match self {
-            Cell::Number(v) if *v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) => {
-                format!("{v:.4e}")
-            }
-            Cell::Number(v) => format!("{v:.4}"),
-            other => other.csv(),
-        }
-    }
-    fn json(&self) -> Value {
-        match self {
-            Cell::Number(v) => json!(v),
-            Cell::Integer(v) => json!(v),
-            Cell::Text(s) => json!(s),
-            Cell::Empty => Value::Null,
-        }
-    }
-}
-
-/// The result of a command.
+/// The result of a command: its table and the files it writes besides its output.
 #[derive(Debug, Default)]
 pub struct Report {
-    pub title: String,
-    /// Conventions, sources, assumptions: printed above a table, kept in JSON, sent to stderr
-    /// with CSV.
-    pub notes: Vec<String>,
-    pub columns: Vec<String>,
-    pub rows: Vec<Vec<Cell>>,
-    /// Extra structured results (JSON only; summarised in notes for the other formats).
-    pub metadata: Map<String, Value>,
+    /// What is printed (or written by `--out`).
+    pub table: Table,
     /// Files staged besides the output (`--report`, `--stream`), renamed into place with it.
     pub files: Vec<Staged>,
 }
 
-impl Report {
-    pub fn new(title: impl Into<String>, columns: Vec<String>) -> Self {
+impl From<Table> for Report {
+    fn from(table: Table) -> Self {
         Self {
-            title: title.into(),
-            columns,
-            ..Default::default()
+            table,
+            files: Vec::new(),
         }
     }
+}
 
-    pub fn note(&mut self, note: impl Into<String>) {
-        self.notes.push(note.into());
+impl std::ops::Deref for Report {
+    type Target = Table;
+    fn deref(&self) -> &Table {
+        &self.table
     }
+}
 
-    pub fn push(&mut self, row: Vec<Cell>) {
-        debug_assert_eq!(row.len(), self.columns.len());
-        self.rows.push(row);
+impl std::ops::DerefMut for Report {
+    fn deref_mut(&mut self) -> &mut Table {
+        &mut self.table
+    }
+}
+
+impl Report {
+    pub fn new(title: impl Into<String>, columns: Vec<String>) -> Self {
+        Table::new(title, columns).into()
     }
 
     pub fn render(&self, format: Format) -> String {
         match format {
-            Format::Table => self.render_table(),
-            Format::Csv => self.render_csv(),
-            Format::Json => {
-                let rows: Vec<Value> = self
-                    .rows
-                    .iter()
-                    .map(|r| {
-                        Value::Object(
-                            self.columns
-                                .iter()
-                                .cloned()
-                                .zip(r.iter().map(Cell::json))
-                                .collect(),
-                        )
-                    })
-                    .collect();
-                let doc = json!({
-                    "title": self.title,
-                    "notes": self.notes,
-                    "metadata": self.metadata,
-                    "columns": self.columns,
-                    "rows": rows,
-                });
-                serde_json::to_string_pretty(&doc).expect("JSON of plain values") + "\n"
-            }
+            Format::Table => self.table.to_text(),
+            Format::Csv => self.table.to_csv(),
+            Format::Json => self.table.to_json_text(),
         }
-    }
-
-    /// The columns and the rows `keep` accepts as an HTML `<table>`, cells as in the terminal
-    /// table (for the `--report` pages: the same rows as the command's output).
-    pub fn html_table(&self, keep: impl Fn(&[Cell]) -> bool) -> String {
-        let escape = exoforge_present::escape;
-        let mut out = String::from("<div style=\"overflow-x: auto\"><table><tr>");
-        for c in &self.columns {
-            out += &format!("<th>{}</th>", escape(c));
-        }
-        out += "</tr>";
-        for row in self.rows.iter().filter(|r| keep(r)) {
-            out += "<tr>";
-            for cell in row {
-                out += &format!("<td>{}</td>", escape(&cell.table()));
-            }
-            out += "</tr>";
-        }
-        out + "</table></div>"
-    }
-
-    fn render_csv(&self) -> String {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(&self.columns).expect("in-memory CSV");
-        for row in &self.rows {
-            w.write_record(row.iter().map(Cell::csv))
-                .expect("in-memory CSV");
-        }
-        String::from_utf8(w.into_inner().expect("in-memory CSV")).expect("UTF-8 CSV")
-    }
-
-    fn render_table(&self) -> String {
-        let cells: Vec<Vec<String>> = self
-            .rows
-            .iter()
-            .map(|r| r.iter().map(Cell::table).collect())
-            .collect();
-        let widths: Vec<usize> = (0..self.columns.len())
-            .map(|c| {
-                cells
-                    .iter()
-                    .map(|r| r[c].chars().count())
-                    .chain([self.columns[c].chars().count()])
-                    .max()
-                    .unwrap_or(0)
-            })
-            .collect();
-        let mut out = format!("{}\n", self.title);
-        for note in &self.notes {
-            out += &format!("  · {note}\n");
-        }
-        out.push('\n');
-        let line = |values: &[String]| {
-            values
-                .iter()
-                .zip(&widths)
-                .map(|(v, w)| format!("{v:>w$}"))
-                .collect::<Vec<_>>()
-                .join("  ")
-                .trim_end()
-                .to_string()
-                + "\n"
-        };
-        out += &line(&self.columns);
-        out += &line(&widths.iter().map(|w| "-".repeat(*w)).collect::<Vec<_>>());
-        for row in &cells {
-            out += &line(row);
-        }
-        out
     }
 }
 
@@ -257,7 +105,12 @@ pub fn output_target(flag: &str, path: &Path) -> Result<PathBuf, CliError> {
                 .filter(|d| !d.as_os_str().is_empty())
                 .unwrap_or(Path::new("."));
             if dir.is_dir() {
-                Ok(path.to_path_buf())
+                // One spelling per file (`./a.csv` and `a.csv`), so that two outputs naming
+                // the same file are recognised.
+                Ok(match (std::fs::canonicalize(dir), path.file_name()) {
+                    (Ok(dir), Some(name)) => dir.join(name),
+                    _ => path.to_path_buf(),
+                })
             } else {
                 Err(CliError::input(format!(
                     "{flag} {shown}: the folder {} does not exist",
@@ -282,8 +135,11 @@ impl Staged {
         let name = target.file_name().ok_or_else(|| {
             CliError::input(format!("{flag} {}: not a file name", path.display()))
         })?;
+        // The process and a counter: two staged files never share a temporary file.
+        static STAGED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = STAGED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let tmp = dir.join(format!(
-            ".{}.tmp{}",
+            ".{}.tmp{}-{k}",
             name.to_string_lossy(),
             std::process::id()
         ));
@@ -329,42 +185,4 @@ impl Staged {
 /// Renames every staged file into place (all were written: only a rename can still fail).
 pub fn commit_all(staged: Vec<Staged>) -> Result<(), CliError> {
     staged.into_iter().try_for_each(Staged::commit)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn sample() -> Report {
-        let mut r = Report::new("t", vec!["a_m".into(), "b".into()]);
-        r.note("n");
-        r.push(vec![1.5.into(), "x,y".into()]);
-        r.push(vec![Cell::Empty, 2usize.into()]);
-        r
-    }
-
-    /// The page's table: the kept rows only, cells as in the terminal, text escaped.
-    #[test]
-    fn html_table_keeps_the_chosen_rows_and_escapes() {
-        let mut r = sample();
-        r.push(vec![0.25.into(), "<b>&".into()]);
-        let html = r.html_table(|row| row[0] != Cell::Empty);
-        assert_eq!(
-            html,
-            "<div style=\"overflow-x: auto\"><table><tr><th>a_m</th><th>b</th></tr>\
-             <tr><td>1.5000</td><td>x,y</td></tr>\
-             <tr><td>0.2500</td><td>&lt;b&gt;&amp;</td></tr></table></div>"
-        );
-    }
-
-    #[test]
-    fn csv_quotes_and_json_keeps_types() {
-        let r = sample();
-        assert_eq!(r.render(Format::Csv), "a_m,b\n1.5,\"x,y\"\n,2\n");
-        let v: Value = serde_json::from_str(&r.render(Format::Json)).unwrap();
-        assert_eq!(v["rows"][0]["a_m"], json!(1.5));
-        assert_eq!(v["rows"][1]["a_m"], Value::Null);
-        assert_eq!(v["notes"][0], json!("n"));
-        assert!(r.render(Format::Table).contains("1.5000"));
-    }
 }

@@ -7,6 +7,8 @@
 
 pub mod design_report;
 pub mod plot;
+pub mod table;
+pub mod tables;
 
 /// One self-contained HTML page around `body` (which is trusted markup; `title` is escaped):
 /// the reports' one stylesheet, and a script that sets `data-plots` on the body to the number of

@@ -2,25 +2,13 @@
 //! `exoforge catalog …`, on the same file (`path`, else `$EXOFORGE_CATALOG`, else the user's
 //! catalog).
 
-use crate::{detached, input_err, to_json};
-use exoforge_study::catalog::CatalogChoice;
-use exoforge_study::catalog_db::{
-    fields_from_toml, Catalog, CatalogError, Entry, Filter, ImportOptions, Query, Selection, Value,
-};
+use crate::{detached, py_err, to_json};
+use exoforge_study::catalog::{self, CatalogChoice};
+use exoforge_study::catalog_db::{Catalog, Entry, ImportOptions, Selection, Value};
 use exoforge_study::StudyError;
 use pyo3::prelude::*;
 use serde_json::{json, Map};
 use std::path::PathBuf;
-
-/// A catalog error as the CLI reports it (input or internal, trailing space trimmed).
-fn cat_err(e: CatalogError) -> StudyError {
-    let msg = e.to_string().trim_end().to_string();
-    if e.is_input() {
-        StudyError::Input(msg)
-    } else {
-        StudyError::Internal(msg)
-    }
-}
 
 fn open(path: Option<PathBuf>, write: bool) -> Result<Catalog, StudyError> {
     let choice = CatalogChoice::from_args(path, false)?;
@@ -29,23 +17,6 @@ fn open(path: Option<PathBuf>, write: bool) -> Result<Catalog, StudyError> {
     } else {
         choice.open()
     }
-}
-
-fn query(kind: Option<&str>, filter: Option<&str>) -> Result<Query, StudyError> {
-    let selections = match kind {
-        Some(k) => {
-            let s = Selection::parse_list(k).map_err(cat_err)?;
-            if s.is_empty() {
-                return Err(StudyError::input("kind: empty"));
-            }
-            s
-        }
-        None => Vec::new(),
-    };
-    Ok(Query {
-        selections,
-        filter: filter.map(Filter::parse).transpose().map_err(cat_err)?,
-    })
 }
 
 fn value(v: &Value) -> serde_json::Value {
@@ -87,7 +58,7 @@ pub fn catalog_list(
 ) -> PyResult<String> {
     let (columns, rows) = detached(py, || {
         let cat = open(path, false)?;
-        let q = query(kind.as_deref(), r#where.as_deref())?;
+        let q = catalog::query(kind.as_deref(), r#where.as_deref())?;
         let mut columns = vec!["category"];
         columns.extend(
             Catalog::export_columns(&q.categories())
@@ -95,12 +66,7 @@ pub fn catalog_list(
                 .filter(|c| *c != "category"),
         );
         columns.push("origin");
-        let rows = cat
-            .entries(&q)
-            .map_err(cat_err)?
-            .iter()
-            .map(row)
-            .collect::<Vec<_>>();
+        let rows = cat.entries(&q)?.iter().map(row).collect::<Vec<_>>();
         Ok((columns, rows))
     })?;
     to_json(&json!({"columns": columns, "rows": rows}))
@@ -118,34 +84,9 @@ pub fn catalog_add(
     from_file: Option<PathBuf>,
 ) -> PyResult<String> {
     let stored = detached(py, || {
-        let selection = kind
-            .as_deref()
-            .map(Selection::parse)
-            .transpose()
-            .map_err(cat_err)?;
-        let mut all: Vec<(String, String)> = Vec::new();
-        let mut context = "add".to_string();
-        if let Some(p) = &from_file {
-            let text = exoforge_study::io::input::read_text(p)
-                .map_err(|e| StudyError::input(format!("--from {e}")))?;
-            let name = p.display().to_string();
-            all = fields_from_toml(&text, &name).map_err(cat_err)?;
-            context = format!("add --from {name}");
-        }
-        for (k, v) in fields {
-            all.retain(|(f, _)| *f != k);
-            all.push((k, v));
-        }
-        if all.is_empty() {
-            return Err(StudyError::input(
-                "add: nothing to add: pass --from part.toml and/or --set FIELD=VALUE",
-            ));
-        }
         let mut cat = open(path, true)?;
-        let part = cat
-            .add_fields(selection.as_ref(), &all, &context)
-            .map_err(cat_err)?;
-        Ok(row(&cat.get(part.key()).map_err(cat_err)?))
+        let part = catalog::add_part(&mut cat, kind.as_deref(), from_file.as_deref(), fields)?;
+        Ok(row(&cat.get(part.key())?))
     })?;
     to_json(&stored)
 }
@@ -165,21 +106,9 @@ pub fn catalog_import(
     defaults: Vec<(String, String)>,
     replace: bool,
 ) -> PyResult<String> {
-    let delimiter = match delimiter {
-        "tab" | "\t" => b'\t',
-        t if t.len() == 1 && t.is_ascii() && t != "\"" && t != "\n" && t != "\r" => t.as_bytes()[0],
-        t => {
-            return Err(input_err(format!(
-                "delimiter {t:?}: must be one ASCII character (',', ';', '|') or 'tab'"
-            )))
-        }
-    };
+    let delimiter = catalog::delimiter(delimiter).map_err(py_err)?;
     let s = detached(py, || {
-        let selection = kind
-            .as_deref()
-            .map(Selection::parse)
-            .transpose()
-            .map_err(cat_err)?;
+        let selection = kind.as_deref().map(Selection::parse).transpose()?;
         let opts = ImportOptions {
             selection,
             delimiter,
@@ -187,9 +116,7 @@ pub fn catalog_import(
             defaults,
             replace,
         };
-        open(path, true)?
-            .import_csv_file(&file, &opts)
-            .map_err(cat_err)
+        Ok(open(path, true)?.import_csv_file(&file, &opts)?)
     })?;
     to_json(&json!({
         "rows": s.rows,
@@ -212,9 +139,7 @@ pub fn catalog_export(
     r#where: Option<String>,
 ) -> PyResult<usize> {
     detached(py, || {
-        let q = query(kind.as_deref(), r#where.as_deref())?;
-        open(path, false)?
-            .export_csv_file(&q, &file)
-            .map_err(cat_err)
+        let q = catalog::query(kind.as_deref(), r#where.as_deref())?;
+        Ok(open(path, false)?.export_csv_file(&q, &file)?)
     })
 }

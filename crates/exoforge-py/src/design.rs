@@ -1,68 +1,18 @@
 //! `exoforge.design(…)`: the study's `design_from_file`, the call `exoforge design` makes,
-//! presented in the CLI's JSON layout (`rows` as its table; `metadata` from the study's one
-//! design JSON, `exoforge_study::design::json`, as the CLI's) so that the two compare
-//! structurally.
+//! presented by the CLI's table (`exoforge_present::tables::design::summary`: its rows, notes
+//! and metadata).
 
 use crate::{detached, input_err, to_json};
+use exoforge_present::tables::design::summary;
 use exoforge_study::catalog::CatalogChoice;
 use exoforge_study::catalog_db::DataPolicy;
-use exoforge_study::core::sizing::{Evaluation, RankBy};
-use exoforge_study::design::{design_from_file, DesignRun};
+use exoforge_study::core::sizing::RankBy;
+use exoforge_study::design::design_from_file;
 use exoforge_study::io::design_toml::DesignFile;
 use exoforge_study::StudyError;
 use pyo3::prelude::*;
-use serde_json::{json, Value};
+use serde_json::json;
 use std::path::PathBuf;
-
-/// One row per design joint, the CLI's table columns.
-fn rows(d: &DesignRun, finals: &[Option<Evaluation>]) -> Vec<Value> {
-    let out = &d.outcome;
-    d.model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(k, j)| {
-            let req = &d.requirements[k].with_design;
-            let sel = &out.iterations[out.verified_in].selections[k];
-            let c = out.design[k];
-            let e = finals[k].as_ref();
-            let (motor, gearbox) = match c {
-                Some(c) => (
-                    json!(d.parts.motor_specs[c.motor].key),
-                    json!(c
-                        .gearbox
-                        .map_or("(integrated)".to_string(), |g| d.parts.gearbox_specs[g]
-                            .key
-                            .clone())),
-                ),
-                None => (json!("NONE PASSES"), Value::Null),
-            };
-            json!({
-                "joint": j.name,
-                "assistance_fraction": j.assistance_fraction,
-                "safety_factor": j.safety_factor,
-                "peak_torque_Nm": req.peak_torque_nm,
-                "rms_torque_Nm": req.rms_torque_nm,
-                "cube_mean_torque_Nm": req.cube_mean_torque_nm,
-                "peak_speed_radps": req.peak_speed_radps,
-                "mean_speed_radps": req.mean_speed_radps,
-                "peak_power_W": req.peak_power_w,
-                "positive_work_J": req.positive_work_j,
-                "negative_work_J": req.negative_work_j,
-                "hold_torque_Nm": req.hold_torque_nm,
-                "motor": motor,
-                "gearbox": gearbox,
-                "ratio": c.map(|c| c.ratio),
-                "mass_kg": c.and_then(|c| c.mass_kg),
-                "price": c.and_then(|c| c.price),
-                "min_margin": e.map(|e| e.min_margin()).filter(|m| m.is_finite()),
-                "limiting_check": e.and_then(|e| e.limiting().map(|l| l.name)),
-                "candidates": sel.candidates.len(),
-                "passed": sel.passed(),
-            })
-        })
-        .collect()
-}
 
 /// A drivetrain design (`exoforge design`): title, notes, `rows` (one per joint, the CLI's
 /// columns) and `metadata` (the CLI's), as JSON.
@@ -110,16 +60,11 @@ pub fn design(
             &|_, _, _| {},
         )
     })?;
-    let finals = d.final_evaluations();
+    let table = summary(&d);
     to_json(&json!({
-        "title": format!(
-            "Drivetrain design: {} on {} ({})",
-            d.model.exo.name,
-            d.model.prepared.motion.motion().name,
-            d.model.exo_name
-        ),
-        "notes": d.model.notes,
-        "rows": rows(&d, &finals),
-        "metadata": exoforge_study::design::json::metadata(&d),
+        "title": table.title,
+        "notes": table.notes,
+        "rows": table.json_rows(),
+        "metadata": table.metadata,
     }))
 }

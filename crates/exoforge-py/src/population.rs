@@ -7,80 +7,26 @@
 
 use crate::study_args::{dynamics_mode, exo_spec};
 use crate::{detached, input_err, py_err, to_json};
+use exoforge_present::tables::population::statistics;
 use exoforge_study::core::anthropometry::{BspModel, Sex};
 use exoforge_study::core::population::coverage::Capability;
 use exoforge_study::core::population::sample::Sampling;
-use exoforge_study::core::population::METRIC_NAMES;
-use exoforge_study::io::population_data::read_subjects;
-use exoforge_study::population::json::{coverage_json, shard_json, PERCENTILES};
 use exoforge_study::population::{
-    fitted_model, merge, run_population, PopulationPart, PopulationSetup, SexChoice, Shard,
-    SubjectSource,
+    capability, merge, run_population, PopulationPart, PopulationSetup, SexChoice, Shard,
+    SubjectRequest,
 };
 use exoforge_study::{MotionSpec, Study, StudyError, StudyOptions};
 use pyo3::prelude::*;
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-/// The CLI's statistics of a part: per group (and `all`), per statistic (N, mean, SD, min, max,
-/// P5…P95, covering P…, paper rule max + SD), per metric; and its percentile accuracy, coverage,
-/// subjects and shard.
+/// The CLI's statistics of a part (`exoforge_present::tables::population::statistics`): its
+/// notes and metadata (per group, per statistic, per metric; percentile accuracy, coverage,
+/// subjects, shard).
 fn summary_json(part: &PopulationPart, target: f64) -> Value {
-    let mut ps = PERCENTILES.to_vec();
-    ps.push(target);
-    let summary = part.summary(&ps, target);
-    let mut statistics = Map::new();
-    for (name, sums) in summary
-        .groups
-        .iter()
-        .map(|(k, v)| (k.as_str(), v))
-        .chain([("all", &summary.all)])
-    {
-        let mut rows: Vec<(String, Vec<Value>)> = vec![
-            ("N".into(), sums.iter().map(|s| json!(s.n)).collect()),
-            ("mean".into(), sums.iter().map(|s| json!(s.mean)).collect()),
-            ("SD".into(), sums.iter().map(|s| json!(s.sd)).collect()),
-            ("min".into(), sums.iter().map(|s| json!(s.min)).collect()),
-            ("max".into(), sums.iter().map(|s| json!(s.max)).collect()),
-        ];
-        for (k, p) in PERCENTILES.iter().enumerate() {
-            rows.push((
-                format!("P{}", (p * 100.0).round()),
-                sums.iter().map(|s| json!(s.percentiles[k])).collect(),
-            ));
-        }
-        rows.push((
-            format!("covering P{}", target * 100.0),
-            sums.iter()
-                .map(|s| json!(s.percentiles[PERCENTILES.len()]))
-                .collect(),
-        ));
-        rows.push((
-            "paper rule max + SD".into(),
-            sums.iter().map(|s| json!(s.max + s.sd)).collect(),
-        ));
-        let block: Map<String, Value> = rows
-            .into_iter()
-            .map(|(stat, values)| {
-                let by_metric = METRIC_NAMES.iter().map(|k| k.to_string()).zip(values);
-                (stat, Value::Object(by_metric.collect()))
-            })
-            .collect();
-        statistics.insert(name.to_string(), Value::Object(block));
-    }
-    let mut metadata = Map::new();
-    metadata.insert("statistics".into(), Value::Object(statistics));
-    metadata.insert(
-        "percentile_accuracy".into(),
-        serde_json::to_value(summary.percentile_accuracy).unwrap_or(Value::Null),
-    );
-    if let Some(c) = coverage_json(part, &summary) {
-        metadata.insert("coverage".into(), c);
-    }
-    metadata.insert("subjects".into(), json!(summary.subjects));
-    metadata.insert("shard".into(), shard_json(part));
-    json!({"notes": part.notes, "metadata": metadata})
+    let table = statistics(part, target);
+    json!({"notes": table.notes, "metadata": table.metadata})
 }
 
 fn check_coverage(share: f64) -> PyResult<()> {
@@ -194,59 +140,26 @@ pub fn population(
     let result = detached(py, || {
         let setup = PopulationSetup::new(&study, model)?;
         let mut notes = setup.notes.clone();
-        let source = match (&subjects, sample) {
-            (Some(path), None) => {
-                let f = read_subjects(path, group_by.as_deref(), skip_invalid)
-                    .map_err(|e| StudyError::input(e.to_string()))?;
-                notes.push(format!(
-                    "subjects: {} from {}",
-                    f.subjects.len(),
-                    path.display()
-                ));
-                SubjectSource::Listed(f.subjects)
-            }
-            (None, Some(n)) => {
-                if group_by.is_some() {
-                    return Err(StudyError::input(
-                        "--group-by applies to a --subjects file; sampled subjects are grouped by sex",
-                    ));
-                }
-                if n == 0 {
-                    return Err(StudyError::input("--sample 0: give at least one subject"));
-                }
-                let (model, mut fit_notes) = fitted_model(sexes, ansur, male_share, sampling)?;
-                notes.append(&mut fit_notes);
-                notes.push(format!("sampled {n} subjects, seed {seed}"));
-                SubjectSource::Sampled {
-                    model,
-                    count: n,
-                    seed,
-                }
-            }
-            (None, None) => {
-                return Err(StudyError::input("give --subjects FILE.csv or --sample N"))
-            }
-            (Some(_), Some(_)) => {
-                return Err(StudyError::input("give --subjects or --sample, not both"))
-            }
+        let request = SubjectRequest {
+            subjects: subjects.as_deref(),
+            group_by: group_by.as_deref(),
+            skip_invalid,
+            sample,
+            seed,
+            sexes,
+            ansur_women: ansur,
+            male_share,
+            sampling,
         };
-        let cap = match (cap_given, for_person) {
-            (None, None) => None,
-            (Some(_), Some(_)) => {
-                return Err(StudyError::input(
-                    "give --actuators or --actuators-for, not both",
-                ))
+        let source = request.source(&mut notes)?;
+        let given = cap_given.is_some();
+        let cap = capability(&setup, cap_given, for_person).map_err(|e| {
+            if given {
+                e.context("actuators")
+            } else {
+                e
             }
-            (Some(c), None) => Some(c),
-            (None, Some((sex, h, m))) => Some(
-                setup
-                    .capability_for(sex, h, m)
-                    .map_err(|e| e.context("--actuators-for"))?,
-            ),
-        };
-        if let Some(c) = &cap {
-            c.validate().map_err(StudyError::input)?;
-        }
+        })?;
         let run = run_population(&setup, &source, cap, shard, threads, None, &mut |_, _| {})?;
         let mut part = run.part;
         part.notes = notes;

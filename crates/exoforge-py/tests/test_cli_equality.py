@@ -67,6 +67,8 @@ def test_design_equals_the_cli(config):
     assert_same(got.rows, want["rows"])
     assert_same(_without_run_time(got.metadata), _without_run_time(want["metadata"]))
     assert got.title == want["title"]
+    timed = lambda notes: [n for n in notes if not n.startswith("run time")]  # noqa: E731
+    assert timed(got.notes) == timed(want["notes"])
     # The checks are objects; the chosen candidate's are the CLI's.
     for joint, meta in zip(got.joints, want["metadata"]["joints"]):
         chosen = meta["chosen"]
@@ -110,6 +112,7 @@ def test_control_simulate_equals_the_cli():
     want = cli_json("control", "simulate", "--config", str(config))
     got = exoforge.control.simulate(config)
     assert_same(got.metadata, want["metadata"])
+    assert got.notes == want["notes"]
     first = got.experiments[0]
     series = cli_json("control", "simulate", "--config", str(config), "--experiment", first.name, "--series")
     names = [c for c in series["columns"] if c != "experiment"]
@@ -131,6 +134,9 @@ def test_population_equals_the_cli():
     assert_same(got.statistics, want["metadata"]["statistics"])
     assert_same(got.coverage, want["metadata"]["coverage"])
     assert got.subjects == want["metadata"]["subjects"] == 3000
+    # The CLI adds its run time and threads; every other note is the same.
+    assert got.notes == [n for n in want["notes"] if " subjects in " not in n]
+    assert _without_run_time(got.metadata) == _without_run_time(want["metadata"])
     df = got.to_pandas()
     assert set(df["group"]) == {"female", "male", "all"}
 

@@ -3,8 +3,10 @@
 //! explicitly, the pristine bundled rows in memory.
 
 use crate::error::StudyError;
-use exoforge_catalog::{Catalog, OpenOptions, DEFAULT_BUSY_TIMEOUT};
-use std::path::PathBuf;
+use exoforge_catalog::{
+    fields_from_toml, Catalog, Filter, OpenOptions, Part, Query, Selection, DEFAULT_BUSY_TIMEOUT,
+};
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// How long a command waits for another writer of the catalog (ms), overriding the default.
@@ -83,4 +85,66 @@ impl CatalogChoice {
         };
         Ok(Catalog::open_with(path, &options)?)
     }
+}
+
+/// The parts a front end asks for: `kind` (tables or kinds, comma-separated; all when `None`)
+/// and a `where` filter.
+pub fn query(kind: Option<&str>, filter: Option<&str>) -> Result<Query, StudyError> {
+    let selections = match kind {
+        Some(k) => {
+            let s = Selection::parse_list(k)?;
+            if s.is_empty() {
+                return Err(StudyError::input("kind: empty; give a table or a kind"));
+            }
+            s
+        }
+        None => Vec::new(),
+    };
+    Ok(Query {
+        selections,
+        filter: filter.map(Filter::parse).transpose()?,
+    })
+}
+
+/// A CSV delimiter given as one ASCII character or `tab` (also `\t` as typed in a shell).
+pub fn delimiter(text: &str) -> Result<u8, StudyError> {
+    match text {
+        "tab" | "\\t" | "\t" => Ok(b'\t'),
+        t if t.len() == 1 && t.is_ascii() && t != "\"" && t != "\n" && t != "\r" => {
+            Ok(t.as_bytes()[0])
+        }
+        _ => Err(StudyError::input(format!(
+            "delimiter {text:?}: must be one ASCII character (',', ';', '|') or 'tab'"
+        ))),
+    }
+}
+
+/// Adds one part to `cat` from a part TOML file `from` and the field–value pairs `set` (which
+/// override the file's), as `kind` if given; returns the part as stored.
+pub fn add_part(
+    cat: &mut Catalog,
+    kind: Option<&str>,
+    from: Option<&Path>,
+    set: Vec<(String, String)>,
+) -> Result<Part, StudyError> {
+    let selection = kind.map(Selection::parse).transpose()?;
+    let mut fields: Vec<(String, String)> = Vec::new();
+    let mut context = "add".to_string();
+    if let Some(path) = from {
+        let text = exoforge_io::input::read_text(path)
+            .map_err(|e| StudyError::input(format!("from {e}")))?;
+        let name = path.display().to_string();
+        fields = fields_from_toml(&text, &name)?;
+        context = format!("add from {name}");
+    }
+    for (k, v) in set {
+        fields.retain(|(f, _)| *f != k);
+        fields.push((k, v));
+    }
+    if fields.is_empty() {
+        return Err(StudyError::input(
+            "add: nothing to add: give a part file (TOML) and/or FIELD=VALUE pairs",
+        ));
+    }
+    Ok(cat.add_fields(selection.as_ref(), &fields, &context)?)
 }

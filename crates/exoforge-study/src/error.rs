@@ -74,5 +74,17 @@ input_errors!(
     exoforge_io::motions::MotionLoadError,
     exoforge_io::exo_toml::ExoFileError,
     exoforge_io::bsp_table::BspTableError,
-    exoforge_catalog::CatalogError,
 );
+
+/// A catalog error is the user's (a bad field, value, file or filter) or the catalog's own
+/// (the database failed): [`exoforge_catalog::CatalogError::is_input`] tells which.
+impl From<exoforge_catalog::CatalogError> for StudyError {
+    fn from(e: exoforge_catalog::CatalogError) -> Self {
+        let message = e.to_string().trim_end().to_string();
+        if e.is_input() {
+            StudyError::Input(message)
+        } else {
+            StudyError::Internal(message)
+        }
+    }
+}

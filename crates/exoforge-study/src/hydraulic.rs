@@ -300,6 +300,34 @@ impl LegHydraulics {
     }
 }
 
+impl JointResult {
+    /// Pressure margin (supply − peak required)/supply (%), negative when the supply is too
+    /// low; round-off below 10⁻⁹ % is 0 (a size chosen to reach the supply exactly).
+    pub fn pressure_margin_pct(&self, supply_pa: f64) -> f64 {
+        let margin = 100.0 * (supply_pa - self.peak_pressure_pa) / supply_pa;
+        if margin.abs() < 1e-9 {
+            0.0
+        } else {
+            margin
+        }
+    }
+
+    /// Smallest moment arm of the cylinder (m): over the motion, and over the joint's range of
+    /// motion where that is known; `None` for a rotary motor.
+    pub fn min_moment_arm_m(&self) -> Option<f64> {
+        let over_rom = self.rom.map_or(f64::INFINITY, |r| r.2);
+        self.summary
+            .as_ref()
+            .map(|s| s.min_moment_arm_m.min(over_rom))
+    }
+
+    /// Torque capacity of a rotary motor at the effective supply, D·p_eff (N·m); `None` for a
+    /// cylinder (its capacity depends on the moment arm: [`CylinderSample`]).
+    pub fn rotary_capacity_nm(&self) -> Option<f64> {
+        self.displacement.map(|d| d * self.supply_pa_eff)
+    }
+}
+
 /// The hydraulic evaluation shared by `exoforge hydraulic` and `exoforge design --actuation
 /// hydraulic`: angles `q` and velocities `qd` (rad, rad/s) and joint torques `tau` (N·m) per
 /// sample, hip/knee/ankle; `joints` keeps only those joints (indices 0 hip, 1 knee, 2 ankle).

@@ -36,10 +36,11 @@ use exoforge_core::population::stats::PopulationStats;
 use exoforge_core::population::{
     evaluate_subject, evaluate_subject_by_similarity, Scratch, Subject, SubjectResult, JOINTS,
 };
-use exoforge_io::population_data::{stature_mass_rows, PopulationSource};
+use exoforge_io::population_data::{read_subjects, stature_mass_rows, PopulationSource};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
+use std::path::Path;
 
 pub mod json;
 mod part;
@@ -219,6 +220,107 @@ impl SubjectSource {
             SubjectSource::Sampled { model, seed, .. } => model.sample(*seed, i),
         }
     }
+}
+
+/// Which subjects a population run takes: the rows of a subjects file, or `sample` subjects
+/// drawn from the bundled stature–mass data. Exactly one of `subjects` and `sample` is given.
+#[derive(Clone, Debug)]
+pub struct SubjectRequest<'a> {
+    /// A subjects CSV (sex, stature, mass; optional group column).
+    pub subjects: Option<&'a Path>,
+    /// The subjects file's column that groups the statistics (sampled subjects: by sex).
+    pub group_by: Option<&'a str>,
+    /// Skip a subjects file's invalid rows (listed in the notes) instead of refusing the file.
+    pub skip_invalid: bool,
+    /// Number of subjects to sample.
+    pub sample: Option<u64>,
+    /// Seed of the sampling.
+    pub seed: u64,
+    /// Which sexes to sample.
+    pub sexes: SexChoice,
+    /// Women from ANSUR II instead of NHANES.
+    pub ansur_women: bool,
+    /// Share of men in a sample of both sexes.
+    pub male_share: f64,
+    /// Log-normal model or resampling of the data.
+    pub sampling: Sampling,
+}
+
+impl SubjectRequest<'_> {
+    /// The subjects, with a note on where they come from (and the fitted models) in `notes`.
+    pub fn source(&self, notes: &mut Vec<String>) -> Result<SubjectSource, StudyError> {
+        match (self.subjects, self.sample) {
+            (Some(path), None) => {
+                let f = read_subjects(path, self.group_by, self.skip_invalid)
+                    .map_err(|e| StudyError::input(e.to_string()))?;
+                let skipped = if f.skipped.is_empty() {
+                    String::new()
+                } else {
+                    let lines: Vec<String> = f.skipped.iter().map(|r| r.line.to_string()).collect();
+                    format!(
+                        "; {} invalid row(s) skipped (lines {})",
+                        f.skipped.len(),
+                        lines.join(", ")
+                    )
+                };
+                notes.push(format!(
+                    "subjects: {} from {}{skipped}",
+                    f.subjects.len(),
+                    path.display()
+                ));
+                Ok(SubjectSource::Listed(f.subjects))
+            }
+            (None, Some(count)) => {
+                if self.group_by.is_some() {
+                    return Err(StudyError::input(
+                        "group by: applies to a subjects file; sampled subjects are grouped by sex",
+                    ));
+                }
+                if count == 0 {
+                    return Err(StudyError::input("sample 0: give at least one subject"));
+                }
+                let (model, mut fit_notes) =
+                    fitted_model(self.sexes, self.ansur_women, self.male_share, self.sampling)?;
+                notes.append(&mut fit_notes);
+                notes.push(format!("sampled {count} subjects, seed {}", self.seed));
+                Ok(SubjectSource::Sampled {
+                    model,
+                    count,
+                    seed: self.seed,
+                })
+            }
+            (None, None) => Err(StudyError::input(
+                "subjects: give a subjects file (CSV) or a sample size",
+            )),
+            (Some(_), Some(_)) => Err(StudyError::input(
+                "subjects: give a subjects file or a sample size, not both",
+            )),
+        }
+    }
+}
+
+/// The actuator set whose coverage a run counts: one `given` (a file's or the caller's limits),
+/// or one sized exactly for the person `for_person` (sex, stature m, mass kg), or none;
+/// validated.
+pub fn capability(
+    setup: &PopulationSetup,
+    given: Option<Capability>,
+    for_person: Option<(Sex, f64, f64)>,
+) -> Result<Option<Capability>, StudyError> {
+    let cap = match (given, for_person) {
+        (None, None) => return Ok(None),
+        (Some(_), Some(_)) => {
+            return Err(StudyError::input(
+                "actuators: give an actuator set or a person to size it for, not both",
+            ))
+        }
+        (Some(c), None) => c,
+        (None, Some((sex, stature_m, mass_kg))) => setup
+            .capability_for(sex, stature_m, mass_kg)
+            .map_err(|e| e.context("actuators for"))?,
+    };
+    cap.validate().map_err(StudyError::input)?;
+    Ok(Some(cap))
 }
 
 /// A population model fitted to the bundled data (NHANES 2017–2020 adults; ANSUR II for women

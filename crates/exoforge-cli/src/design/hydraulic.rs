@@ -8,8 +8,8 @@
 use super::html::{esc, line_chart, Series};
 use super::DesignArgs;
 use crate::error::CliError;
-use crate::hydraulic::summary_report;
 use crate::report::{Report, Staged};
+use exoforge_present::tables::hydraulic::summary as summary_table;
 use exoforge_study::core::hydraulics::cylinder::CylinderSample;
 use exoforge_study::design::hydraulic_summary::HydraulicSummary;
 use exoforge_study::design::summary::EnergyOptions;
@@ -59,7 +59,7 @@ pub fn run(args: &DesignArgs) -> Result<Report, CliError> {
         &EnergyOptions::from_file(&cfg)?,
     );
     let lines = summary_lines(&practitioner);
-    let mut r = summary_report(&title, &leg);
+    let mut r: Report = summary_table(&title, &leg).into();
     if let Some(path) = &args.report {
         let html = render(&model, &leg, &r, &lines);
         r.files.push(Staged::text("--report", path, &html)?);

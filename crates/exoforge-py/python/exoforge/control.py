@@ -59,7 +59,8 @@ class SimulationResult:
     """A scenario's experiments (``exoforge control simulate``).
 
     Attributes:
-        name, joints, control_rate_Hz, notes: the scenario.
+        name, joints, control_rate_Hz: the scenario; notes: the CLI's (the scenario's, each
+            experiment's outcome and metrics, gravity check, weight support).
         experiments: one :class:`Experiment` per experiment run.
         metadata: the CLI's JSON metadata (experiments, gravity_check, weight_support,
             integration).
