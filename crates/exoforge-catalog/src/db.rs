@@ -693,6 +693,25 @@ impl Catalog {
                     detail: format!("integrity check: {}", msgs.join("; ")),
                 });
             }
+            // A sound file can still lack a table (dropped by hand): every query would fail.
+            if version as usize == schema::LATEST_VERSION {
+                let present: Vec<String> = conn
+                    .prepare("SELECT name FROM sqlite_schema WHERE type = 'table'")
+                    .and_then(|mut st| {
+                        st.query_map([], |r| r.get::<_, String>(0))?
+                            .collect::<rusqlite::Result<_>>()
+                    })
+                    .map_err(|e| ctx.err(e))?;
+                let missing: Vec<&str> = schema::table_names()
+                    .filter(|t| !present.iter().any(|p| p == t))
+                    .collect();
+                if !missing.is_empty() {
+                    return Err(CatalogError::Corrupt {
+                        path,
+                        detail: format!("table(s) missing: {}", missing.join(", ")),
+                    });
+                }
+            }
             created = false;
         } else if app == 0 {
             if !names.is_empty() {

@@ -198,6 +198,7 @@ pub(crate) fn import_csv(
         .has_headers(false)
         .flexible(true)
         .from_reader(bytes);
+    let lines = exoforge_io::csv_table::LineIndex::new(bytes, None);
     let mut records = reader.records();
     let header: Vec<String> = match records.next() {
         None => {
@@ -316,7 +317,7 @@ pub(crate) fn import_csv(
         let rec = match rec {
             Ok(r) => r,
             Err(e) => {
-                let line = e.position().map_or(0, |p| p.line());
+                let line = lines.line(e.position());
                 bad_rows += 1;
                 rows_read += 1;
                 if bad.len() < ImportError::MAX_LISTED {
@@ -334,7 +335,7 @@ pub(crate) fn import_csv(
                 continue;
             }
         };
-        let line = rec.position().map_or(0, |p| p.line());
+        let line = lines.line(rec.position());
         if rec.iter().all(|c| c.trim().is_empty()) {
             summary.blank_rows += 1;
             continue;

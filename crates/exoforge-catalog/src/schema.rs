@@ -242,6 +242,15 @@ pub const MIGRATION_SQL: &[&str] = &[MIGRATION_1, MIGRATION_2, MIGRATION_3];
 /// The schema version this build writes.
 pub const LATEST_VERSION: usize = MIGRATION_SQL.len();
 
+/// The tables the migrations create, in order (from their `CREATE TABLE` statements).
+pub fn table_names() -> impl Iterator<Item = &'static str> {
+    MIGRATION_SQL.iter().flat_map(|sql| {
+        sql.split("CREATE TABLE ")
+            .skip(1)
+            .filter_map(|rest| rest.split_whitespace().next())
+    })
+}
+
 /// The migrations for rusqlite_migration.
 pub fn migrations() -> Migrations<'static> {
     Migrations::new(MIGRATION_SQL.iter().map(|sql| M::up(sql)).collect())

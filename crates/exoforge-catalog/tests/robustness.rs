@@ -93,6 +93,15 @@ fn foreign_and_damaged_files_are_reported_and_left_untouched() {
     let bytes = std::fs::read(&p).unwrap();
     std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
     assert_refused(&p, "damaged");
+    // Our catalog, sound but with a table dropped by hand (the review of stop 25: every
+    // query then failed as an internal error).
+    let sub5 = tempfile::tempdir().unwrap();
+    let p = sub5.path().join("dropped.sqlite");
+    drop(Catalog::open(&p).unwrap());
+    let c = Connection::open(&p).unwrap();
+    c.execute_batch("DROP TABLE motors;").unwrap();
+    drop(c);
+    assert_refused(&p, "damaged (table(s) missing: motors)");
     // A folder.
     let e = Catalog::open(dir.path()).unwrap_err().to_string();
     assert!(e.contains("is a folder"), "{e}");

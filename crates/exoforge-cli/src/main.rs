@@ -18,7 +18,7 @@ mod serve;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
-use report::{commit_all, Format, Staged};
+use report::{commit_all, output_target, Format, Staged};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -63,6 +63,11 @@ enum Command {
 }
 
 fn run(cli: &Cli) -> Result<(), CliError> {
+    // Checked before the command runs: a command that changes the catalog (or writes an
+    // export) must not do so and then fail on an unwritable --out.
+    if let Some(path) = &cli.out {
+        output_target("--out", path)?;
+    }
     let mut report = match &cli.command {
         Command::Design(a) => design::run(a)?,
         Command::Subject(a) => commands::subject(a)?,
@@ -84,6 +89,15 @@ fn run(cli: &Cli) -> Result<(), CliError> {
     // Every file is written in full before any is put in place: a failure leaves none.
     let mut staged = std::mem::take(&mut report.files);
     if let Some(path) = &cli.out {
+        let target = output_target("--out", path)?;
+        if let Some(other) = staged.iter().find(|s| s.target == target) {
+            return Err(CliError::input(format!(
+                "--out {} and {} {} name the same file; allowed: a different file for each output",
+                path.display(),
+                other.flag,
+                other.target.display()
+            )));
+        }
         staged.push(Staged::text("--out", path, &text)?);
     }
     commit_all(staged)?;

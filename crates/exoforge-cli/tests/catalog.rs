@@ -971,3 +971,43 @@ fn a_misspelt_column_gets_a_did_you_mean() {
         "{e}"
     );
 }
+
+/// A command that changes the catalog checks `--out` first: an unwritable `--out` is refused
+/// and the catalog is left as it was (the review of stop 25: `reset --empty --yes --out
+/// /nonexist/x` emptied the catalog, then failed).
+#[test]
+fn an_unwritable_out_is_refused_before_the_catalog_changes() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("c.sqlite");
+    let listed = json(run(&db, &["list", "--format", "json"]));
+    let before = listed["rows"].as_array().unwrap().len();
+    let part = listed["rows"][0]["part"].as_str().unwrap().to_string();
+    let nowhere = dir.path().join("no/such/folder/out.txt");
+    for args in [
+        vec!["reset", "--empty", "--yes"],
+        vec!["remove", part.as_str()],
+    ] {
+        let mut args = args.clone();
+        args.extend(["--out", nowhere.to_str().unwrap()]);
+        let o = run(&db, &args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--out"), "{}", stderr(&o));
+    }
+    let export = dir.path().join("export.csv");
+    let o = run(
+        &db,
+        &[
+            "export",
+            export.to_str().unwrap(),
+            "--out",
+            nowhere.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!export.exists());
+    let after = json(run(&db, &["list", "--format", "json"]))["rows"]
+        .as_array()
+        .unwrap()
+        .len();
+    assert_eq!(after, before);
+}

@@ -273,6 +273,27 @@ fn out_is_replaced_whole_or_not_at_all() {
         "{}",
         stderr(&o)
     );
+    // --out and --report naming one file (two spellings) are refused before anything is
+    // written (the review of stop 25: both used one temporary file, and the table was left).
+    let same = dir.path().join("same.txt");
+    let other_spelling = dir.path().join(".").join("same.txt");
+    let o = exoforge(&[
+        "control",
+        "simulate",
+        "--experiment",
+        "slow",
+        "--report",
+        same.to_str().unwrap(),
+        "--out",
+        other_spelling.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("name the same file") && stderr(&o).contains("--report"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!same.exists());
     let names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

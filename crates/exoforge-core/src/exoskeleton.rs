@@ -109,7 +109,7 @@ pub enum ExoskeletonError {
         allowed: String,
     },
     /// A mass, inertia or position outside its range or not finite.
-    #[error("{what}: {field} = {value}; allowed: {allowed}")]
+    #[error("{what}: {field} = {}; allowed: {allowed}", crate::number::compact(*value))]
     OutOfRange {
         /// The item.
         what: String,

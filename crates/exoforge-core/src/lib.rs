@@ -11,12 +11,14 @@
 pub mod anthropometry;
 pub mod control;
 pub mod dynamics;
+pub mod exact_array;
 pub mod exoskeleton;
 pub mod gait;
 pub mod hydraulics;
 pub mod kinematics;
 pub mod model;
 pub mod motion;
+pub mod number;
 pub mod paper;
 mod planar_model;
 pub mod population;

@@ -193,6 +193,9 @@ pub fn parse_bsp_table(text: &str, file: &str) -> Result<BspTable, BspTableError
         .flexible(false)
         .from_reader(text.as_bytes());
 
+    let lines = crate::csv_table::LineIndex::new(text.as_bytes(), Some(b'#'));
+    let line_of = |r: &csv::StringRecord| lines.line(r.position());
+    let reader_error = |e: csv::Error| csv_error(file, lines.line(e.position()), e);
     let mut records = reader.records();
     let header = match records.next() {
         None => {
@@ -200,7 +203,7 @@ pub fn parse_bsp_table(text: &str, file: &str) -> Result<BspTable, BspTableError
                 file: file.to_string(),
             })
         }
-        Some(r) => r.map_err(|e| csv_error(file, e))?,
+        Some(r) => r.map_err(reader_error)?,
     };
     let header_line = line_of(&header);
     let columns = Columns::from_header(&header, header_line, file)?;
@@ -208,7 +211,7 @@ pub fn parse_bsp_table(text: &str, file: &str) -> Result<BspTable, BspTableError
     let mut rows: Vec<SegmentRow> = Vec::new();
     let mut row_lines: Vec<u64> = Vec::new();
     for record in records {
-        let record = record.map_err(|e| csv_error(file, e))?;
+        let record = record.map_err(reader_error)?;
         let line = line_of(&record);
         let row = parse_row(&record, line, &columns, file)?;
         if let Some(i) = rows.iter().position(|o| {
@@ -267,12 +270,8 @@ fn fill_bundled_length_rules(rows: &mut [SegmentRow]) {
     }
 }
 
-fn line_of(record: &csv::StringRecord) -> u64 {
-    record.position().map_or(0, |p| p.line())
-}
-
-fn csv_error(file: &str, e: csv::Error) -> BspTableError {
-    let line = e.position().map_or(0, |p| p.line());
+/// The reader's error `e` at `line` of `file`.
+fn csv_error(file: &str, line: u64, e: csv::Error) -> BspTableError {
     let message = match e.kind() {
         csv::ErrorKind::UnequalLengths {
             expected_len, len, ..

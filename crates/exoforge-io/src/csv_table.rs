@@ -9,6 +9,7 @@
 //! own silently accepts a file cut inside a quoted field (it ends the field at the end of the
 //! file), so [`check_quotes`] scans for that first.
 
+use std::collections::HashMap;
 use thiserror::Error;
 
 /// Errors while reading a table.
@@ -158,14 +159,18 @@ pub struct CellMismatch {
 pub struct CsvTable {
     file: String,
     headers: Vec<String>,
+    /// Column index of each header (exact case).
+    index: HashMap<String, usize>,
     columns: Vec<Vec<String>>,
     lines: Vec<u64>,
     header_line: u64,
 }
 
 /// Checks a header: every column named, no name twice (ignoring ASCII case); `line` is the
-/// header's line in the file.
+/// header's line in the file. Linear in the number of columns (a million-column header is read,
+/// and refused or accepted, in well under a second).
 pub fn check_header(file: &str, line: u64, headers: &[String]) -> Result<(), TableError> {
+    let mut seen: HashMap<String, usize> = HashMap::with_capacity(headers.len());
     for (i, h) in headers.iter().enumerate() {
         if h.trim().is_empty() {
             return Err(TableError::EmptyColumnName {
@@ -174,10 +179,7 @@ pub fn check_header(file: &str, line: u64, headers: &[String]) -> Result<(), Tab
                 column: i + 1,
             });
         }
-        if let Some(j) = headers[..i]
-            .iter()
-            .position(|o| o.trim().eq_ignore_ascii_case(h.trim()))
-        {
+        if let Some(&j) = seen.get(&h.trim().to_ascii_lowercase()) {
             return Err(TableError::DuplicateColumn {
                 file: file.to_string(),
                 line,
@@ -186,8 +188,57 @@ pub fn check_header(file: &str, line: u64, headers: &[String]) -> Result<(), Tab
                 second: i + 1,
             });
         }
+        seen.insert(h.trim().to_ascii_lowercase(), i);
     }
     Ok(())
+}
+
+/// Line numbers (1-based) of records in a CSV text. The `csv` crate's own `Position::line`
+/// counts a CRLF file's lines one short, and its byte offset of a record can point at the line
+/// break, blank lines or comment lines before it; so the line is counted from the record's
+/// first byte: the offset moved past line breaks and comment lines, then the line feeds before
+/// it.
+#[derive(Clone, Debug)]
+pub struct LineIndex<'a> {
+    bytes: &'a [u8],
+    comment: Option<u8>,
+    line_feeds: Vec<usize>,
+}
+
+impl<'a> LineIndex<'a> {
+    /// The index of `bytes`, read with the comment byte `comment` (if any).
+    pub fn new(bytes: &'a [u8], comment: Option<u8>) -> Self {
+        Self {
+            bytes,
+            comment,
+            line_feeds: bytes
+                .iter()
+                .enumerate()
+                .filter_map(|(i, &b)| (b == b'\n').then_some(i))
+                .collect(),
+        }
+    }
+
+    /// The line of a record (or error) at `position`; 0 where the reader gives none.
+    pub fn line(&self, position: Option<&csv::Position>) -> u64 {
+        let Some(p) = position else { return 0 };
+        let mut at = usize::try_from(p.byte())
+            .unwrap_or(usize::MAX)
+            .min(self.bytes.len());
+        loop {
+            match self.bytes.get(at) {
+                Some(b'\r' | b'\n') => at += 1,
+                Some(&c) if Some(c) == self.comment => {
+                    at = self.bytes[at..]
+                        .iter()
+                        .position(|&b| b == b'\n')
+                        .map_or(self.bytes.len(), |k| at + k + 1);
+                }
+                _ => break,
+            }
+        }
+        1 + self.line_feeds.partition_point(|&n| n < at) as u64
+    }
 }
 
 /// Fails if a quoted field of the CSV `bytes` is still open at the end of the file, naming the
@@ -292,9 +343,10 @@ impl CsvTable {
         check_header(&file, header_line, &headers)?;
         let mut columns = vec![Vec::new(); headers.len()];
         let mut lines = Vec::new();
+        let line_index = LineIndex::new(text.as_bytes(), Some(b'#'));
         for record in reader.records() {
             let record = record.map_err(csv_err)?;
-            let line = record.position().map_or(0, |p| p.line());
+            let line = line_index.line(record.position());
             if record.len() != headers.len() {
                 return Err(TableError::Ragged {
                     file,
@@ -309,9 +361,15 @@ impl CsvTable {
                 column.push(cell.to_string());
             }
         }
+        let index = headers
+            .iter()
+            .enumerate()
+            .map(|(i, h)| (h.clone(), i))
+            .collect();
         Ok(Self {
             file,
             headers,
+            index,
             columns,
             lines,
             header_line,
@@ -374,15 +432,14 @@ impl CsvTable {
 
     /// True when the header has `column` (exact case).
     pub fn has_column(&self, column: &str) -> bool {
-        self.headers.iter().any(|h| h == column)
+        self.index.contains_key(column)
     }
 
     /// The text cells of `column`.
     pub fn text(&self, column: &str) -> Result<&[String], TableError> {
-        self.headers
-            .iter()
-            .position(|h| h == column)
-            .map(|i| self.columns[i].as_slice())
+        self.index
+            .get(column)
+            .map(|&i| self.columns[i].as_slice())
             .ok_or_else(|| TableError::MissingColumn {
                 file: self.file.clone(),
                 column: column.to_string(),
@@ -525,5 +582,26 @@ mod tests {
         );
         assert!(check_quotes("f", b"#\"comment\na\n", b',', Some(b'#')).is_ok());
         assert!(check_quotes("f", b"a;\"b", b';', None).is_err());
+    }
+}
+
+#[cfg(test)]
+mod line_tests {
+    use super::*;
+
+    /// CRLF and LF files number their lines alike (the review of stop 25: the `csv` crate's
+    /// own line numbers were one short in CRLF files).
+    #[test]
+    fn crlf_and_lf_files_number_lines_alike() {
+        for (text, expected) in [
+            ("a,b\n1,2\nx,3\n", [2, 3]),
+            ("a,b\r\n1,2\r\nx,3\r\n", [2, 3]),
+            ("# c\r\na,b\r\n1,2\r\n\r\nx,3\r\n", [3, 5]),
+            ("# c\na,b\n1,2\n# d\n\nx,3\n", [3, 6]),
+            ("# c\r\na,b\r\n1,2\r\n# d\r\n\r\nx,3", [3, 6]),
+        ] {
+            let t = CsvTable::parse("t.csv", text).unwrap();
+            assert_eq!(t.lines(), expected, "{text:?}");
+        }
     }
 }

@@ -40,6 +40,7 @@ pub struct GeometryFile {
     /// The bundled layout's parameters (fractions of the segment lengths) to change.
     pub layout: Option<LayoutFile>,
     /// Joint ranges of motion (deg) for the full-range stroke, e.g. knee = [0, 120].
+    #[serde(default, deserialize_with = "exoforge_core::exact_array::option_map")]
     pub range_of_motion_deg: Option<std::collections::BTreeMap<String, [f64; 2]>>,
     /// `[[cylinder]]` entries; a joint with neither a cylinder nor a rotary entry gets the
     /// layout's cylinder.
@@ -89,10 +90,12 @@ pub struct CylinderFile {
     /// Segment holding the barrel's pin (default: the layout's, for this joint).
     pub base_segment: Option<String>,
     /// Barrel pin (x, y) in `base_segment`'s frame (m); give with `base_segment`.
+    #[serde(default, deserialize_with = "exoforge_core::exact_array::option")]
     pub base_point_m: Option<[f64; 2]>,
     /// Segment holding the rod's pin (default: the layout's, for this joint).
     pub rod_segment: Option<String>,
     /// Rod pin (x, y) in `rod_segment`'s frame (m); give with `rod_segment`.
+    #[serde(default, deserialize_with = "exoforge_core::exact_array::option")]
     pub rod_point_m: Option<[f64; 2]>,
     /// Bore (mm); with `rod_mm` a given size, otherwise the cylinder is sized.
     pub bore_mm: Option<f64>,

@@ -18,7 +18,7 @@ pub mod imu_csv;
 pub mod input;
 pub mod motion_csv;
 pub mod motions;
-pub mod number;
+pub use exoforge_core::number;
 pub mod opensim;
 pub mod population_data;
 pub mod schwartz;

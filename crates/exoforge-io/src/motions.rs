@@ -76,6 +76,9 @@ pub enum MotionLoadError {
     /// An IMU CSV error ([`crate::imu_csv`]).
     #[error(transparent)]
     Imu(#[from] crate::imu_csv::ImuCsvError),
+    /// A cycle duration that is not a positive number of at most 60 s.
+    #[error("cycle_duration_s = {} s; allowed: 0 < T ≤ 60 s", crate::number::compact(*.0))]
+    CycleDuration(f64),
     /// A bundled data file failed to read or to yield its motion (a defect of the bundled data).
     #[error("bundled data: {0}")]
     Bundled(String),
@@ -302,6 +305,11 @@ pub fn load_motion(
     options: &LoadOptions,
 ) -> Result<LoadedMotion, MotionLoadError> {
     let cycle_duration_s = options.cycle_duration_s;
+    if let Some(d) = cycle_duration_s {
+        if !(d.is_finite() && d > 0.0 && d <= 60.0) {
+            return Err(MotionLoadError::CycleDuration(d));
+        }
+    }
     let plain = |motion: Motion| LoadedMotion {
         duration_known: motion.period_s.is_none() || cycle_duration_s.is_some(),
         motion,

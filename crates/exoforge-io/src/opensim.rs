@@ -330,8 +330,9 @@ impl Storage {
                 ),
             ));
         }
+        let mut first_of: BTreeMap<&str, usize> = BTreeMap::new();
         for (i, label) in labels.iter().enumerate() {
-            if let Some(j) = labels[..i].iter().position(|l| l == label) {
+            if let Some(&j) = first_of.get(label.as_str()) {
                 return Err(line_error(
                     &file,
                     label_line,
@@ -342,6 +343,7 @@ impl Storage {
                     ),
                 ));
             }
+            first_of.insert(label, i);
         }
         labels[0] = "time".to_string();
         if let Some((n, line)) = expected_columns {

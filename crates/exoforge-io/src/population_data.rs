@@ -231,11 +231,25 @@ pub fn parse_subjects(
     if subjects.is_empty() {
         return Err(err("no valid subject rows".into()));
     }
+    if let (Some(g), Some(_)) = (group_by, i_group) {
+        let groups: std::collections::BTreeSet<&str> =
+            subjects.iter().filter_map(|s| s.group.as_deref()).collect();
+        if groups.len() > MAX_GROUPS {
+            return Err(err(format!(
+                "--group-by {g}: {} distinct values; allowed: at most {MAX_GROUPS} groups (each holds its own statistics of every metric)",
+                groups.len()
+            )));
+        }
+    }
     Ok(SubjectsFile {
         subjects,
         skipped: bad,
     })
 }
+
+/// Most distinct values of a subjects file's `--group-by` column: each group keeps its own
+/// accumulators of every metric (≈ 60 kB), so 10⁵ one-subject groups took 5.7 GB.
+pub const MAX_GROUPS: usize = 1000;
 
 fn subject_of<'a>(
     cell: impl Fn(usize) -> &'a str,
@@ -282,8 +296,17 @@ fn subject_of<'a>(
             }
         }
     };
-    let h = number("stature_m", i_h, 0.5, 2.5, "m");
-    let m = number("body_mass_kg", i_m, 10.0, 400.0, "kg");
+    use exoforge_core::anthropometry::{
+        MAX_BODY_MASS_KG, MAX_STATURE_M, MIN_BODY_MASS_KG, MIN_STATURE_M,
+    };
+    let h = number("stature_m", i_h, MIN_STATURE_M, MAX_STATURE_M, "m");
+    let m = number(
+        "body_mass_kg",
+        i_m,
+        MIN_BODY_MASS_KG,
+        MAX_BODY_MASS_KG,
+        "kg",
+    );
     let mut ls = [None; 3];
     for (k, (i, name)) in lengths.iter().zip(LENGTH_COLUMNS).enumerate() {
         if let Some(i) = *i {

@@ -109,6 +109,13 @@ pub enum UrdfError {
         /// Line (1-based) of the element that reaches the limit.
         line: u64,
     },
+    /// More `<link>` elements than [`MAX_URDF_LINKS`] (checked before urdf-rs: a 50 000-link
+    /// document took 13 s and 0.8 GB to parse, and its dynamics minutes).
+    #[error("{links} <link> elements; allowed at most {MAX_URDF_LINKS} (a humanoid robot or an exoskeleton has fewer than 100)")]
+    TooManyLinks {
+        /// The number of `<link>` elements found.
+        links: usize,
+    },
     /// The robot has no `<link>` at all.
     #[error("the robot has no <link>")]
     NoLinks,
@@ -276,6 +283,9 @@ pub fn parse_urdf_str(xml: &str, gravity_mps2: Vec3) -> Result<UrdfModel, UrdfEr
     if let Some(line) = scan.too_deep_at_line {
         return Err(UrdfError::TooDeep { line });
     }
+    if scan.links > MAX_URDF_LINKS {
+        return Err(UrdfError::TooManyLinks { links: scan.links });
+    }
     let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
         message: e.to_string(),
     })?;
@@ -289,10 +299,15 @@ struct Prescan {
     joints_with_limit: HashSet<String>,
     /// Line of the first element opened at depth [`MAX_XML_DEPTH`] (the scan stops there).
     too_deep_at_line: Option<u64>,
+    /// `<link>` elements directly under `<robot>`.
+    links: usize,
 }
 
 /// Deepest element nesting accepted in a URDF document.
 pub const MAX_XML_DEPTH: usize = 256;
+
+/// Most links accepted in a URDF document.
+pub const MAX_URDF_LINKS: usize = 1000;
 
 /// What a movable joint becomes.
 struct MovableJoint {
@@ -787,6 +802,9 @@ fn prescan(xml: &str) -> Prescan {
             i = next;
             let Some(tag) = tag else { continue };
             let depth = stack.len();
+            if depth == 1 && tag.name == "link" {
+                scan.links += 1;
+            }
             if depth == 2 {
                 let (parent, parent_name) = &stack[1];
                 match (parent.as_str(), tag.name.as_str(), parent_name) {
@@ -982,6 +1000,22 @@ mod tests {
         let s = prescan(xml);
         assert_eq!(s.links_with_inertial, HashSet::from(["a&b".to_string()]));
         assert_eq!(s.joints_with_limit, HashSet::from(["j".to_string()]));
+        // The robot's own links (not the commented one or the plugin's).
+        assert_eq!(s.links, 3);
+    }
+
+    #[test]
+    fn a_document_of_too_many_links_is_refused_before_parsing() {
+        let links: String = (0..=MAX_URDF_LINKS)
+            .map(|i| format!("<link name=\"l{i}\"/>"))
+            .collect();
+        let e = parse_urdf_str(&format!("<robot name=\"r\">{links}</robot>"), Vec3::zeros())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("1001 <link> elements") && e.contains("at most 1000"),
+            "{e}"
+        );
     }
 
     #[test]

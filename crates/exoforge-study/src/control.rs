@@ -6,10 +6,13 @@
 //! (`control fit`). docs/control.md.
 
 use crate::error::StudyError;
-use exoforge_core::control::config::{BandwidthPlan, ControlConfig, ExperimentRun, Scenario};
+use exoforge_core::control::config::{
+    ActuatorKind, BandwidthPlan, ControlConfig, ExperimentRun, Scenario,
+};
 use exoforge_core::control::fit::{bandwidths, fit, BandwidthTarget, FitResult, PlantParameters};
 use exoforge_core::control::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
 use exoforge_core::control::metrics::{gravity_residual, GravityResidual};
+use exoforge_core::control::sim::MAX_FIT_WORK;
 use exoforge_core::control::ControlError;
 use std::path::Path;
 
@@ -212,11 +215,14 @@ pub fn bandwidth(
             "{source}: no [bandwidth] table (PRBS order, periods, amplitudes)"
         )));
     };
+    let given = amplitudes_nm.is_some();
     let amplitudes = amplitudes_nm.unwrap_or_else(|| plan.amplitudes_nm.clone());
     if amplitudes.is_empty() {
-        return Err(StudyError::input(
-            "--amplitudes-Nm: give at least one amplitude (N·m)",
-        ));
+        return Err(StudyError::input(if given {
+            "--amplitudes-Nm: give at least one amplitude (N·m)".to_string()
+        } else {
+            format!("{source}: bandwidth.amplitudes_Nm = []; allowed: at least one positive amplitude (N·m), or --amplitudes-Nm")
+        }));
     }
     for a in &amplitudes {
         if !(a.is_finite() && *a > 0.0) {
@@ -300,6 +306,11 @@ pub fn fit_plant(
     }
     let joint = &scenario.simulator.joints()[plan.joint].name;
     let actuator = config.joints[joint].actuator.clone();
+    if config.actuators.get(&actuator).map(|a| a.kind) != Some(ActuatorKind::HydraulicSea) {
+        return Err(StudyError::input(format!(
+            "{source}: control fit identifies a hydraulic series-elastic plant (valve, oil column, spring); bandwidth.joint '{joint}' has actuator '{actuator}', which is not kind = \"hydraulic_sea\""
+        )));
+    }
     let start = PlantParameters::from_config(&config, &actuator)
         .ok_or_else(|| StudyError::input(format!("{source}: no actuator '{actuator}'")))?;
     let search = PrbsSettings {
@@ -308,6 +319,21 @@ pub fn fit_plant(
         transient_periods: 1,
         ..plan.settings
     };
+    search.validate().map_err(|e| {
+        StudyError::input(format!(
+            "{source}: the search's PRBS (--prbs-order {prbs_order}): {e}"
+        ))
+    })?;
+    let work =
+        max_evaluations as f64 * fit_cfg.targets.len() as f64 * plan.work_per_amplitude(&search);
+    if work > MAX_FIT_WORK {
+        return Err(StudyError::input(format!(
+            "{source}: control fit: --max-evaluations {max_evaluations} × {} targets × {:.3e} actuator sub-steps per experiment (PRBS order {prbs_order}, {} sub-steps per sample) = {work:.3e}; allowed: at most {MAX_FIT_WORK:e} (lower --max-evaluations or --prbs-order, or soften the actuator's stiffest mode)",
+            fit_cfg.targets.len(),
+            plan.work_per_amplitude(&search),
+            plan.substeps_per_sample,
+        )));
+    }
     let targets = fit_cfg.targets.clone();
     let result = fit(
         &config,

@@ -237,6 +237,10 @@ fn percent(what: &str, value: f64) -> Result<f64, StudyError> {
     }
 }
 
+/// Shortest sample interval of a motion (s): 100 kHz, the fastest rate resampling accepts;
+/// shorter steps make the differentiated velocities and accelerations overflow.
+const MIN_TIME_STEP_S: f64 = 1e-5;
+
 /// Loads, rescales and differentiates the motion and chooses its stride.
 pub fn prepare_motion(spec: &MotionSpec) -> Result<PreparedMotion, StudyError> {
     let method = Differentiation::from_cutoff_hz(spec.cutoff_hz).ok_or_else(|| {
@@ -252,6 +256,20 @@ pub fn prepare_motion(spec: &MotionSpec) -> Result<PreparedMotion, StudyError> {
     };
     let mut loaded = load_motion(&spec.name_or_path, &options)?;
     let motion = &mut loaded.motion;
+    if let Some((k, step)) = motion
+        .time_s
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .enumerate()
+        .find(|(_, step)| *step < MIN_TIME_STEP_S)
+    {
+        return Err(StudyError::input(format!(
+            "motion '{}': time step {step:e} s between samples {k} and {} (t = {} s); allowed: ≥ {MIN_TIME_STEP_S:e} s (at most 100 kHz, as --resample-hz)",
+            motion.name,
+            k + 1,
+            motion.time_s[k]
+        )));
+    }
     if motion.period_s.is_some() && spec.cycle_duration_s.is_none() && !loaded.duration_known {
         return Err(StudyError::input(format!(
             "motion '{}' is cycle-normalised and its source gives no stride duration: give the cycle duration (s) (--cycle-duration-s, cycle_duration_s); velocities need a time base",

@@ -50,6 +50,10 @@ use thiserror::Error;
 
 /// Largest accepted stature (m).
 pub const MAX_STATURE_M: f64 = 2.5;
+/// Smallest accepted stature (m): above it; a small child (the population reader's bound too).
+pub const MIN_STATURE_M: f64 = 0.5;
+/// Smallest accepted body mass (kg): above it (the population reader's bound too).
+pub const MIN_BODY_MASS_KG: f64 = 10.0;
 /// Largest accepted body mass (kg).
 pub const MAX_BODY_MASS_KG: f64 = 400.0;
 /// Accepted range of Σ (count × mass fraction) before renormalisation: a table whose segment set
@@ -592,9 +596,9 @@ fn de_leva_length_rule(r: &BundledRow) -> Option<StatureLengthRule> {
 pub struct SubjectInput {
     /// Sex of the subject (selects the table rows).
     pub sex: Sex,
-    /// Stature (m), in (0, [`MAX_STATURE_M`]].
+    /// Stature (m), in ([`MIN_STATURE_M`], [`MAX_STATURE_M`]].
     pub stature_m: f64,
-    /// Body mass (kg), in (0, [`MAX_BODY_MASS_KG`]].
+    /// Body mass (kg), in ([`MIN_BODY_MASS_KG`], [`MAX_BODY_MASS_KG`]].
     pub body_mass_kg: f64,
     /// Measured segment lengths (m), each overriding the stature rule of its segment; each in
     /// (0, stature], at most one per segment.
@@ -629,12 +633,19 @@ impl SubjectInput {
 
     /// Check stature and body mass ranges.
     pub fn validate(&self) -> Result<(), AnthropometryError> {
-        check_range("stature_m", self.stature_m, MAX_STATURE_M, "(0, 2.5] m")?;
+        check_range(
+            "stature_m",
+            self.stature_m,
+            MIN_STATURE_M,
+            MAX_STATURE_M,
+            "(0.5, 2.5] m",
+        )?;
         check_range(
             "body_mass_kg",
             self.body_mass_kg,
+            MIN_BODY_MASS_KG,
             MAX_BODY_MASS_KG,
-            "(0, 400] kg",
+            "(10, 400] kg",
         )?;
         for (i, &(segment, length)) in self.explicit_lengths_m.iter().enumerate() {
             if !(length.is_finite() && length > 0.0 && length <= self.stature_m) {
@@ -655,8 +666,15 @@ impl SubjectInput {
     }
 }
 
-fn check_range(field: &str, value: f64, max: f64, allowed: &str) -> Result<(), AnthropometryError> {
-    if value.is_finite() && value > 0.0 && value <= max {
+/// min < value ≤ max.
+fn check_range(
+    field: &str,
+    value: f64,
+    min: f64,
+    max: f64,
+    allowed: &str,
+) -> Result<(), AnthropometryError> {
+    if value.is_finite() && value > min && value <= max {
         Ok(())
     } else {
         Err(AnthropometryError::OutOfRange {
@@ -841,7 +859,7 @@ pub fn segment_parameters(
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnthropometryError {
     /// A subject value (stature, body mass, explicit length) outside its range or not finite.
-    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    #[error("{field} = {} is out of range: allowed {allowed}", crate::number::compact(*value))]
     OutOfRange {
         /// Name of the field.
         field: String,

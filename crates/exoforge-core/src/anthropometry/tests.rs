@@ -417,24 +417,37 @@ fn explicit_length_errors() {
 #[test]
 fn anthropometry_bad_input_errors_name_field_value_range() {
     let t = bundled_table(BspModel::DeLeva1996, Sex::Male);
-    for (h, shown) in [(0.0, "0"), (2.6, "2.6"), (f64::NAN, "NaN"), (-1.7, "-1.7")] {
+    for (h, shown) in [
+        (0.0, "0"),
+        (0.5, "0.5"),
+        (1e-300, "1e-300"),
+        (2.6, "2.6"),
+        (f64::NAN, "NaN"),
+        (-1.7, "-1.7"),
+    ] {
         let e = segment_parameters(&t, &SubjectInput::new(Sex::Male, h, 80.0)).unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains(&format!("stature_m = {shown}")) && msg.contains("(0, 2.5] m"),
+            msg.contains(&format!("stature_m = {shown}")) && msg.contains("(0.5, 2.5] m"),
             "{msg}"
         );
     }
-    for (m, shown) in [(0.0, "0"), (401.0, "401"), (f64::INFINITY, "inf")] {
+    for (m, shown) in [
+        (0.0, "0"),
+        (10.0, "10"),
+        (401.0, "401"),
+        (f64::INFINITY, "inf"),
+    ] {
         let e = segment_parameters(&t, &SubjectInput::new(Sex::Male, 1.8, m)).unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains(&format!("body_mass_kg = {shown}")) && msg.contains("(0, 400] kg"),
+            msg.contains(&format!("body_mass_kg = {shown}")) && msg.contains("(10, 400] kg"),
             "{msg}"
         );
     }
-    // The bounds themselves are accepted.
+    // The upper bounds themselves, and values just above the lower ones, are accepted.
     assert!(segment_parameters(&t, &SubjectInput::new(Sex::Male, 2.5, 400.0)).is_ok());
+    assert!(segment_parameters(&t, &SubjectInput::new(Sex::Male, 0.51, 10.5)).is_ok());
 }
 
 #[test]

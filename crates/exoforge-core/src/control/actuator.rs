@@ -561,7 +561,8 @@ impl Actuator {
                 let p = torque / h.displacement_m3_per_rad;
                 if p.abs() > h.max_pressure_pa {
                     return Err(format!(
-                        "holding {torque:.3} N·m needs {p:.4e} Pa, above the relief pressure {:.4e} Pa",
+                        "holding {} N·m needs {p:.4e} Pa, above the relief pressure {:.4e} Pa",
+                        crate::number::compact((torque * 1e3).round() / 1e3),
                         h.max_pressure_pa
                     ));
                 }
@@ -583,7 +584,8 @@ impl Actuator {
                 }
                 if open.abs() > 1.0 {
                     return Err(format!(
-                        "holding {torque:.3} N·m against the leakage needs more than the valve's rated flow"
+                        "holding {} N·m against the leakage needs more than the valve's rated flow",
+                        crate::number::compact((torque * 1e3).round() / 1e3)
                     ));
                 }
                 let xv = h.spool_for_opening(open);
@@ -593,7 +595,8 @@ impl Actuator {
             Drive::SeaElectric { spring, electric } => {
                 if torque.abs() > electric.torque_limit_nm {
                     return Err(format!(
-                        "holding {torque:.3} N·m exceeds the torque limit {} N·m",
+                        "holding {} N·m exceeds the torque limit {} N·m",
+                        crate::number::compact((torque * 1e3).round() / 1e3),
                         electric.torque_limit_nm
                     ));
                 }
@@ -603,7 +606,8 @@ impl Actuator {
             Drive::Stiff { electric } => {
                 if torque.abs() > electric.torque_limit_nm {
                     return Err(format!(
-                        "holding {torque:.3} N·m exceeds the torque limit {} N·m",
+                        "holding {} N·m exceeds the torque limit {} N·m",
+                        crate::number::compact((torque * 1e3).round() / 1e3),
                         electric.torque_limit_nm
                     ));
                 }

@@ -40,6 +40,7 @@ pub struct ControlConfig {
     #[serde(default)]
     pub name: String,
     /// Gravity acceleration in the world frame (m/s²), each component within ±100.
+    #[serde(deserialize_with = "crate::exact_array::array")]
     pub gravity_mps2: [f64; 3],
     /// The `[control]` table: rate, mode and controller-wide settings.
     pub control: ControlSection,
@@ -135,23 +136,24 @@ pub struct BodyConfig {
     /// Name of the revolute joint to the parent (referenced by `[joint.NAME]`).
     pub joint: String,
     /// Joint axis in the body frame (normalised).
+    #[serde(deserialize_with = "crate::exact_array::array")]
     pub axis: [f64; 3],
     /// Joint frame position in the parent frame at q = 0 (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub origin_m: [f64; 3],
     /// Joint frame orientation relative to the parent, roll-pitch-yaw (rad).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub origin_rpy_rad: [f64; 3],
     /// Body mass (kg), 0–200.
     pub mass_kg: f64,
     /// Centre of mass in the body frame (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub com_m: [f64; 3],
     /// Moments of inertia about the CoM along the body axes (kg·m²).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub inertia_kgm2: [f64; 3],
     /// Products of inertia (xy, xz, yz) about the CoM (kg·m²).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub inertia_products_kgm2: [f64; 3],
     /// Armature inertia added to the joint (kg·m²), 0–100; a stiff drive's reflected rotor inertia
     /// is added on top.
@@ -161,6 +163,7 @@ pub struct BodyConfig {
     #[serde(rename = "damping_Nms_per_rad", default)]
     pub damping_nms_per_rad: f64,
     /// Allowed range of the joint (rad): the safety layer's range limit.
+    #[serde(default, deserialize_with = "crate::exact_array::option")]
     pub range_rad: Option<[f64; 2]>,
     /// Angle of the joint at the start of every run (rad).
     #[serde(default)]
@@ -191,10 +194,10 @@ pub struct LoadConfig {
     /// Load mass (kg), 0–200.
     pub mass_kg: f64,
     /// Centre of mass in the body frame (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub com_m: [f64; 3],
     /// Principal moments of inertia about the CoM along the body axes (kg·m²).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub inertia_kgm2: [f64; 3],
 }
 
@@ -229,9 +232,10 @@ pub struct LimbSegmentConfig {
     /// Name of the exoskeleton body the segment moves with.
     pub body: String,
     /// The segment's proximal joint in body coordinates (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub proximal_m: [f64; 3],
     /// Unit direction proximal → distal in body coordinates.
+    #[serde(deserialize_with = "crate::exact_array::array")]
     pub direction: [f64; 3],
 }
 
@@ -379,8 +383,8 @@ pub struct TorqueControllerConfig {
     pub smith_predictor: bool,
     /// Defaults to the actuator's delay.
     pub estimated_delay_s: Option<f64>,
-    /// Cut-off of the Smith predictor's disturbance filter (Hz), up to half the sample rate;
-    /// default 100.
+    /// Cut-off of the Smith predictor's disturbance filter (Hz), 0.1 Hz to half the sample
+    /// rate; default 100.
     #[serde(
         rename = "disturbance_filter_Hz",
         default = "default_disturbance_filter"
@@ -517,6 +521,13 @@ impl FitConfig {
         for (row, t) in self.targets.iter().enumerate() {
             t.validate(row)?;
         }
+        if !self.targets.is_empty() && self.targets.iter().all(|t| t.weight == 0.0) {
+            return Err(ControlError::invalid(
+                "fit.targets[].weight",
+                "0 in every row",
+                "at least one row with a positive weight (a cost of zero weights fits nothing)",
+            ));
+        }
         super::fit::free_parameters(&self.fixed).map(|_| ())
     }
 }
@@ -533,6 +544,7 @@ pub struct WeightSupportConfig {
     #[serde(rename = "spring_stiffness_N_per_m")]
     pub spring_stiffness_n_per_m: f64,
     /// [r₁,min, r₁,max] of the spindle drive (m), within (0, r₂].
+    #[serde(deserialize_with = "crate::exact_array::array")]
     pub attachment_range_m: [f64; 2],
     /// r₁ (m); or give `carried_mass_kg` and r₁ = m|g| r₂/(k a) is chosen.
     pub attachment_m: Option<f64>,
@@ -542,7 +554,7 @@ pub struct WeightSupportConfig {
     /// the wearer's shoulder, not the motors) or a body name (then it relieves the motors).
     pub body: String,
     /// Point of the body where the force acts, in body coordinates (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_array::array")]
     pub point_m: [f64; 3],
 }
 
@@ -689,6 +701,15 @@ pub struct BandwidthPlan {
     pub amplitudes_nm: Vec<f64>,
     /// Standard deviation of white noise on the measured torque (N·m).
     pub noise_nm: f64,
+    /// Actuator sub-steps per controller sample of the bench.
+    pub substeps_per_sample: usize,
+}
+
+impl BandwidthPlan {
+    /// Actuator sub-steps of one amplitude's experiment with the PRBS `settings`.
+    pub fn work_per_amplitude(&self, settings: &PrbsSettings) -> f64 {
+        settings.duration_s() * settings.sample_rate_hz * self.substeps_per_sample as f64
+    }
 }
 
 /// Everything built from a [`ControlConfig`].
@@ -727,16 +748,9 @@ pub struct ExperimentRun {
     pub metrics: Vec<JointMetrics>,
 }
 
-struct Check;
+use crate::number::compact;
 
-/// Compact number for messages (no 309-digit decimals).
-fn compact(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
+struct Check;
 
 impl Check {
     /// lo ≤ v ≤ hi (the physical range documented next to the key).
@@ -1135,6 +1149,15 @@ impl ControlConfig {
         let mut tree = Vec::new();
         for b in &self.bodies {
             let key = |k: &str| format!("body '{}': {k}", b.name);
+            for (field, value) in [("name", &b.name), ("joint", &b.joint)] {
+                if value.trim().is_empty() {
+                    return Err(ControlError::invalid(
+                        format!("body '{}': {field}", b.name),
+                        "\"\" (empty)",
+                        "a non-empty name",
+                    ));
+                }
+            }
             let parent = if b.parent == "world" {
                 None
             } else {
@@ -1286,6 +1309,7 @@ impl ControlConfig {
             None => (None, None),
             Some(w) => {
                 let built = w.build(gravity.norm())?;
+                let point = Check::vec3("weight_support.point_m", w.point_m, 5.0)?;
                 let support_model = if w.body == "world" {
                     None
                 } else {
@@ -1308,7 +1332,7 @@ impl ControlConfig {
                         Transform::identity(),
                         SpatialInertia::from_com(
                             built.force_n / gravity.norm(),
-                            Check::vec3("weight_support.point_m", w.point_m, 5.0)?,
+                            point,
                             Mat3::zeros(),
                         ),
                     )?;
@@ -1496,11 +1520,12 @@ impl ControlConfig {
             .iter()
             .map(|n| {
                 body_of(n).map_or(Ok(0.0), |b| {
+                    let [lo, hi] = b.range_rad.unwrap_or([-2.0 * PI, 2.0 * PI]);
                     Check::range(
-                        &format!("body '{}': initial_rad", b.name),
+                        &format!("body '{}': initial_rad (within its range_rad)", b.name),
                         b.initial_rad,
-                        -2.0 * PI,
-                        2.0 * PI,
+                        lo,
+                        hi,
                     )
                 })
             })
@@ -1574,8 +1599,22 @@ impl ControlConfig {
             .map(|j| initial_rad[j.coordinate])
             .collect();
         let mut experiments = Vec::new();
-        for e in &self.experiments {
+        for (k, e) in self.experiments.iter().enumerate() {
             let what = |k: &str| format!("experiment '{}': {k}", e.name);
+            if e.name.trim().is_empty() {
+                return Err(ControlError::invalid(
+                    format!("experiment {}: name", k + 1),
+                    "\"\" (empty)",
+                    "a non-empty name",
+                ));
+            }
+            if self.experiments[..k].iter().any(|x| x.name == e.name) {
+                return Err(ControlError::invalid(
+                    what("name"),
+                    "given twice",
+                    "one [[experiment]] per name (--experiment NAME picks one)",
+                ));
+            }
             let mut amplitudes = vec![0.0; actuated_names.len()];
             let mut periods = vec![1.0; actuated_names.len()];
             for (name, a) in &e.amplitude_rad {
@@ -1673,6 +1712,7 @@ impl ControlConfig {
                         0.0,
                         10.0,
                     )?,
+                    substeps_per_sample: per_sample,
                 })
             }
         };
@@ -1691,7 +1731,15 @@ impl ControlConfig {
                                 allowed: names.join(", "),
                             }
                         })?;
-                        q[r] = Check::range("gravity_check.poses", *v, -2.0 * PI, 2.0 * PI)?;
+                        let [lo, hi] = body_of(name)
+                            .and_then(|b| b.range_rad)
+                            .unwrap_or([-2.0 * PI, 2.0 * PI]);
+                        q[r] = Check::range(
+                            &format!("gravity_check.poses.{name} (within its range_rad)"),
+                            *v,
+                            lo,
+                            hi,
+                        )?;
                     }
                     poses.push(q);
                 }
@@ -1780,9 +1828,12 @@ fn build_torque_loop(
         Some(SmithPredictor::new(
             discrete,
             delay,
-            Check::positive(
+            // From 0.1 Hz: a lower cut-off makes the discrete Butterworth degenerate (its
+            // poles round to 1 and the loop diverges).
+            Check::range(
                 &key("disturbance_filter_Hz"),
                 tc.disturbance_filter_hz,
+                0.1,
                 0.5 * rate,
             )?,
             rate,

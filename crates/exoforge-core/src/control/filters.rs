@@ -23,7 +23,7 @@ fn z_inv(frequency_hz: f64, sample_rate_hz: f64) -> C64 {
 
 /// A parameter of a filter that must be a positive finite number.
 #[derive(Debug, thiserror::Error, PartialEq)]
-#[error("{name} = {value}; allowed: {allowed}")]
+#[error("{name} = {}; allowed: {allowed}", crate::number::compact(*value))]
 pub struct FilterError {
     /// Name of the parameter.
     pub name: &'static str,

@@ -53,13 +53,17 @@ impl BandwidthTarget {
             if !(value > 0.0 && value <= hi) {
                 return Err(ControlError::invalid(
                     key(name),
-                    value,
-                    format!("> 0 and ≤ {hi}"),
+                    crate::number::compact(value),
+                    format!("> 0 and ≤ {}", crate::number::compact(hi)),
                 ));
             }
         }
         if !(0.0..=1000.0).contains(&self.weight) {
-            return Err(ControlError::invalid(key("weight"), self.weight, "0–1000"));
+            return Err(ControlError::invalid(
+                key("weight"),
+                crate::number::compact(self.weight),
+                "0–1000",
+            ));
         }
         Ok(())
     }

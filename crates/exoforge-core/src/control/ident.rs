@@ -54,7 +54,7 @@ pub enum IdentError {
     #[error("prbs_order = {0}; allowed: 2 to 20 bits")]
     Order(u32),
     /// A parameter outside its allowed range.
-    #[error("{name} = {value}; allowed: {allowed}")]
+    #[error("{name} = {}; allowed: {allowed}", crate::number::compact(*value))]
     Parameter {
         /// Name of the parameter.
         name: &'static str,
@@ -62,6 +62,17 @@ pub enum IdentError {
         value: f64,
         /// What is allowed.
         allowed: &'static str,
+    },
+    /// A highest analysed frequency at or below the PRBS's lowest (no line to analyse).
+    #[error(
+        "max_frequency_Hz = {max_frequency_hz}; allowed: above the PRBS's lowest frequency, \
+         rate/(2^prbs_order − 1) = {lowest_hz:.4} Hz, up to half the rate"
+    )]
+    EmptyBand {
+        /// The highest analysed frequency given (Hz).
+        max_frequency_hz: f64,
+        /// The PRBS's lowest frequency (Hz).
+        lowest_hz: f64,
     },
     /// Input and output lengths differ or are not a whole number of periods.
     #[error("input and output lengths differ or are not a whole number of periods")]
@@ -323,6 +334,13 @@ impl PrbsSettings {
                 name: "max_frequency_Hz",
                 value: self.max_frequency_hz,
                 allowed: "a positive frequency",
+            });
+        }
+        let lowest_hz = self.sample_rate_hz / ((1usize << self.order) - 1) as f64;
+        if self.max_frequency_hz <= lowest_hz {
+            return Err(IdentError::EmptyBand {
+                max_frequency_hz: self.max_frequency_hz,
+                lowest_hz,
             });
         }
         Ok(())

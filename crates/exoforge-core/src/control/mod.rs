@@ -133,7 +133,12 @@ pub enum ControlError {
         message: String,
     },
     /// The actuator states for rest at the initial pose cannot be found.
-    #[error("joint '{joint}': cannot start at rest: {reason}")]
+    #[error(
+        "joint '{joint}': cannot start at rest at the initial pose: {reason} (the load comes \
+         from the bodies' mass_kg and com_m, the [[dependent]] terms and initial_rad; the \
+         actuator's capacity from max_pressure_Pa × displacement_m3_per_rad, or its torque \
+         limit)"
+    )]
     Equilibrium {
         /// Name of the joint.
         joint: String,

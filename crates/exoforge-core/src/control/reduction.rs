@@ -57,7 +57,7 @@ pub enum ReductionError {
     #[error("joint '{0}' is declared dependent twice")]
     Duplicate(String),
     /// A coefficient or offset is not finite.
-    #[error("dependent joint '{name}': {field} = {value}; allowed: a finite number")]
+    #[error("dependent joint '{name}': {field} = {}; allowed: a finite number", crate::number::compact(*value))]
     NonFinite {
         /// The dependent joint.
         name: String,

@@ -486,8 +486,12 @@ pub const MAX_DELAY_SUBSTEPS: usize = 1_000_000;
 /// Most controller samples of one run (the log holds every sample: 10⁶ × 29 channels of four
 /// joints is 230 MB).
 pub const MAX_RUN_SAMPLES: f64 = 1e6;
-/// Most actuator RK4 sub-steps (summed over the joints) of one run: ≈ 10 s of computing.
-pub const MAX_RUN_WORK: f64 = 2e8;
+/// Most actuator RK4 sub-steps (summed over the joints) of one run or one PRBS bench over its
+/// amplitudes: ≈ 10 s of computing (0.2–0.35 µs per sub-step with the multibody part, measured
+/// on the examples).
+pub const MAX_RUN_WORK: f64 = 3e7;
+/// Most actuator sub-steps of a plant fit's search (evaluations × its PRBS bench): ≈ 1 min.
+pub const MAX_FIT_WORK: f64 = 3e8;
 
 /// ⌈x⌉ as a count ≥ 1 if it is finite and at most `max`.
 pub(crate) fn bounded_count(x: f64, max: usize) -> Option<usize> {

@@ -118,7 +118,7 @@ pub enum GroundEstimateError {
     #[error("the leg chain '{0}' must have the segments pelvis, thigh, shank, foot")]
     NotALeg(String),
     /// A body part with a negative or non-finite mass or inertia.
-    #[error("body part '{label}': {quantity} = {value} is not a finite non-negative number")]
+    #[error("body part '{label}': {quantity} = {} is not a finite non-negative number", crate::number::compact(*value))]
     BadPart {
         /// Label of the part.
         label: String,
@@ -153,7 +153,7 @@ pub enum GroundEstimateError {
     #[error(transparent)]
     Signal(#[from] SignalError),
     /// An option outside its allowed range.
-    #[error("option {name} = {value}: allowed {allowed}")]
+    #[error("option {name} = {}: allowed {allowed}", crate::number::compact(*value))]
     Option {
         /// Name of the option.
         name: &'static str,
@@ -624,7 +624,8 @@ fn extremes(times: &[f64], x: &[f64], sign: f64, period_s: Option<f64>) -> Vec<f
     let mut out = Vec::new();
     let mut k = 0;
     while k < n_i {
-        if sample(k).1 <= mean {
+        // Not above the mean, or not comparable (a NaN is never part of a peak).
+        if sample(k).1.partial_cmp(&mean) != Some(std::cmp::Ordering::Greater) {
             k += 1;
             continue;
         }

@@ -139,7 +139,7 @@ pub enum SegmentalError {
         found: usize,
     },
     /// A segment mass or inertia that is negative or not finite.
-    #[error("segment {index}: {quantity} = {value} is not a finite non-negative number")]
+    #[error("segment {index}: {quantity} = {} is not a finite non-negative number", crate::number::compact(*value))]
     BadSegment {
         /// Index of the segment.
         index: usize,

@@ -66,7 +66,7 @@ pub enum HydraulicsError {
         rod: String,
     },
     /// A parameter outside its allowed range or not finite.
-    #[error("{what} = {value}: {allowed}")]
+    #[error("{what} = {}: {allowed}", crate::number::compact(*value))]
     Invalid {
         /// Name of the parameter.
         what: String,

@@ -29,7 +29,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SignalError {
     /// A time sample not finite or not after the previous one.
-    #[error("time sample {index} ({value} s) is not finite or not after the previous one ({previous} s): time must strictly increase")]
+    #[error("time sample {index} ({} s) is not finite or not after the previous one ({previous} s): time must strictly increase", crate::number::compact(*value))]
     Time {
         /// Index of the sample.
         index: usize,
@@ -39,7 +39,7 @@ pub enum SignalError {
         previous: f64,
     },
     /// A value that is NaN or infinite.
-    #[error("sample {index} is {value}: every value must be finite")]
+    #[error("sample {index} is {}: every value must be finite", crate::number::compact(*value))]
     NotFinite {
         /// Index of the sample.
         index: usize,
@@ -65,7 +65,7 @@ pub enum SignalError {
         why: &'static str,
     },
     /// A parameter (order, rate, cutoff, step) outside its allowed range.
-    #[error("{name} = {value}: {allowed}")]
+    #[error("{name} = {}: {allowed}", crate::number::compact(*value))]
     Parameter {
         /// Name of the parameter.
         name: &'static str,

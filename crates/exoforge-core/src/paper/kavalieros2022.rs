@@ -265,7 +265,7 @@ pub struct PaperInputs {
 #[derive(Debug, Error, PartialEq)]
 pub enum PaperError {
     /// A number outside its allowed range (or not finite).
-    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    #[error("{field} = {} is out of range: allowed {allowed}", crate::number::compact(*value))]
     OutOfRange {
         /// Name of the input field.
         field: &'static str,

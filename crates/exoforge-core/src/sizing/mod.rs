@@ -53,7 +53,7 @@ use thiserror::Error;
 #[derive(Debug, Error, PartialEq)]
 pub enum SizingError {
     /// A number outside its allowed range (or not finite).
-    #[error("{what}: {field} = {value}; allowed: {allowed}")]
+    #[error("{what}: {field} = {}; allowed: {allowed}", crate::number::compact(*value))]
     OutOfRange {
         /// The input it belongs to (`drive settings`, `joint 'knee'`).
         what: String,

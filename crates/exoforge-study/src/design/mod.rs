@@ -22,7 +22,7 @@ use crate::motion::{MotionSpec, DEFAULT_CUTOFF_HZ};
 use crate::person::{BspChoice, PersonFlags, PersonSpec};
 use crate::study::{Study, StudyOptions, TorqueMethod};
 use exoforge_catalog::DataPolicy;
-use exoforge_core::anthropometry::{BspModel, Sex};
+use exoforge_core::anthropometry::{BspModel, Sex, SubjectInput};
 use exoforge_core::motion::Side;
 use exoforge_core::sizing::checks::{envelope_at, operating_points};
 use exoforge_core::sizing::{
@@ -83,6 +83,14 @@ pub fn study_from_file(cfg: &DesignFile, path: Option<&Path>) -> Result<Study, S
         cutoff_hz: cfg.cutoff_hz.unwrap_or(DEFAULT_CUTOFF_HZ),
         ..MotionSpec::named(name_or_path)
     };
+    if let Some(p) = &cfg.person {
+        // The ranges of what the file gives, named with the file (the study's own check runs
+        // later, without it); a value not given is checked where it is supplied.
+        let (stature_m, mass_kg) = (p.stature_m.unwrap_or(1.7), p.mass_kg.unwrap_or(70.0));
+        SubjectInput::new(Sex::Male, stature_m, mass_kg)
+            .validate()
+            .map_err(|e| StudyError::input(format!("{prefix}[person] {e}")))?;
+    }
     let person = match &cfg.person {
         None => PersonSpec::default(),
         Some(p) => PersonSpec {
