@@ -272,15 +272,22 @@ pub(crate) fn import_csv(
         }
         columns.push(col);
     }
-    // The same field and unit twice is ambiguous.
-    for (i, a) in columns.iter().enumerate() {
-        for b in &columns[..i] {
-            if a.is_category && b.is_category {
-                problems.push("the category column appears twice".into());
-            }
-            if a.map.iter().any(|(c, m)| b.map.get(c) == Some(m)) {
-                problems.push(format!("column {:?} appears twice", a.name));
-            }
+    // The same field and unit twice is ambiguous. Only known columns can clash (at most the
+    // catalog's fields, each column compared until its first clash), so a wide header of
+    // unknown columns costs nothing here.
+    let known: Vec<&Column> = columns
+        .iter()
+        .filter(|c| c.is_category || !c.map.is_empty())
+        .collect();
+    for (i, a) in known.iter().enumerate() {
+        if let Some(b) = known[..i].iter().find(|b| {
+            (a.is_category && b.is_category) || a.map.iter().any(|(c, m)| b.map.get(c) == Some(m))
+        }) {
+            problems.push(if a.is_category && b.is_category {
+                "the category column appears twice".into()
+            } else {
+                format!("column {:?} appears twice", a.name)
+            });
         }
     }
     // Defaults.

@@ -694,3 +694,47 @@ fn bom_crlf_blank_rows_and_multiline_notes() {
         .to_string();
     assert!(e.contains("line 3: not UTF-8"), "{e}");
 }
+
+/// CRLF files number their lines as LF files do, a column given twice is named, and a header
+/// of 50 000 unknown columns is refused at once (the review of stop 25: CRLF line numbers were
+/// one short, and the duplicate check compared every pair of columns).
+#[test]
+fn crlf_lines_duplicate_columns_and_wide_headers() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cat = Catalog::open(dir.path().join("c.sqlite")).unwrap();
+    let opts = ImportOptions {
+        selection: kind("motor"),
+        ..Default::default()
+    };
+    let lf = format!(
+        "{MOTOR_HEADER}\nok-a,brushless,24,400,4000,3000,600,test\nneg-mass,brushless,24,400,4000,3000,-5,test\n"
+    );
+    for (name, text) in [
+        ("lf.csv", lf.clone()),
+        ("crlf.csv", lf.replace('\n', "\r\n")),
+    ] {
+        let e = import_error(
+            cat.import_csv_bytes(name, text.as_bytes(), &opts)
+                .unwrap_err(),
+        );
+        assert!(e.to_string().contains(&format!("{name}:3: row 2")), "{e}");
+    }
+    let twice = format!("{MOTOR_HEADER},mass_g\nok-a,brushless,24,400,4000,3000,600,test,600\n");
+    let e = cat
+        .import_csv_bytes("twice.csv", twice.as_bytes(), &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("column \"mass_g\" appears twice"), "{e}");
+    let wide: String = (0..50_000).map(|i| format!(",x{i}")).collect();
+    let t0 = std::time::Instant::now();
+    let e = cat
+        .import_csv_bytes(
+            "wide.csv",
+            format!("{MOTOR_HEADER}{wide}\n").as_bytes(),
+            &opts,
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown column"), "{}", &e[..200.min(e.len())]);
+    assert!(t0.elapsed().as_secs_f64() < 5.0, "{:?}", t0.elapsed());
+}

@@ -271,38 +271,21 @@ pub fn simulate_notes(run: &ControlRun) -> Vec<String> {
 /// The metadata of a run: per experiment its outcome, metrics and moves; the gravity check;
 /// the weight support (linkage, RMS joint torques with and without it); the integration steps.
 pub fn simulate_metadata(run: &ControlRun) -> Map<String, Value> {
-    let ControlRun {
-        scenario,
-        runs,
-        rms_joint_torque_nm: rms,
-        rms_joint_torque_without_support_nm: rms_unsupported,
-        gravity,
-    } = run;
-    let sim = &scenario.simulator;
+    let sim = &run.scenario.simulator;
     let mut m = Map::new();
-    m.insert(
-        "experiments".into(),
-        Value::Array(
-            runs.iter()
-                .map(|r| {
-                    json!({
-                        "name": r.name,
-                        "outcome": r.outcome,
-                        "metrics": r.metrics,
-                        "moves": r.moves,
-                    })
-                })
-                .collect(),
-        ),
+    let experiments = run.runs.iter().map(
+        |r| json!({"name": r.name, "outcome": r.outcome, "metrics": r.metrics, "moves": r.moves}),
     );
-    if let Some(g) = gravity {
+    m.insert("experiments".into(), Value::Array(experiments.collect()));
+    if let Some(g) = &run.gravity {
         m.insert("gravity_check".into(), json!(g));
     }
-    if let Some(w) = &scenario.weight_support {
+    if let Some(w) = &run.scenario.weight_support {
         m.insert(
             "weight_support".into(),
-            json!({"linkage": w, "rms_joint_torque_without_support_Nm": rms_unsupported,
-                   "rms_joint_torque_Nm": rms}),
+            json!({"linkage": w,
+                   "rms_joint_torque_without_support_Nm": run.rms_joint_torque_without_support_nm,
+                   "rms_joint_torque_Nm": run.rms_joint_torque_nm}),
         );
     }
     let (n_mb, span, n_sub) = sim.integration_steps();
