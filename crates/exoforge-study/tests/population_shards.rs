@@ -284,7 +284,15 @@ fn bad_part_files_are_refused_with_the_reason() {
             "do not add up",
         ),
     ];
-    for (bad, want) in cases {
+    // A tampered mean (the review of stop 25: 1e308 merged into an infinite SD).
+    let at = text.find("\"welford_mean\": ").unwrap() + "\"welford_mean\": ".len();
+    let end = at + text[at..].find([',', '\n']).unwrap();
+    let huge_mean = format!("{}1e308{}", &text[..at], &text[end..]);
+    for (bad, want) in cases
+        .iter()
+        .map(|(b, w)| (*b, *w))
+        .chain([(huge_mean.as_str(), "a number beyond ±1e100")])
+    {
         assert_ne!(bad, text);
         let e = PopulationPart::from_json(bad).unwrap_err();
         assert!(e.contains(want), "want '{want}' in: {e}");

@@ -96,6 +96,29 @@ pub struct PopulationSummary {
     pub coverage: Option<CoverageReport>,
 }
 
+/// Largest magnitude of any number in a part's statistics: far above any requirement (N·m, W,
+/// J) or sum of squares of 10⁹ subjects' requirements, far below the f64 range (a mean of 1e308
+/// gave an infinite SD).
+const MAX_PART_NUMBER: f64 = 1e100;
+
+/// The JSON path (below `v`) of the first number in `v` beyond ±[`MAX_PART_NUMBER`], if any.
+fn implausible_number(v: &serde_json::Value) -> Option<String> {
+    match v {
+        serde_json::Value::Number(n) => n
+            .as_f64()
+            .is_none_or(|x| x.abs() > MAX_PART_NUMBER)
+            .then(String::new),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| implausible_number(x).map(|p| format!("[{i}]{p}"))),
+        serde_json::Value::Object(o) => o
+            .iter()
+            .find_map(|(k, x)| implausible_number(x).map(|p| format!(".{k}{p}"))),
+        _ => None,
+    }
+}
+
 impl PopulationPart {
     /// A part of `stats` over `range` of shard `shard` of the study with `fingerprint`.
     pub fn new(
@@ -144,6 +167,12 @@ impl PopulationPart {
             return Err(format!(
                 "part version {}; this Exoforge reads version {PART_VERSION}",
                 version.map_or("missing".to_string(), |v| v.to_string())
+            ));
+        }
+        if let Some(path) = head.get("stats").and_then(implausible_number) {
+            return Err(format!(
+                "stats{path}: a number beyond ±{MAX_PART_NUMBER:e} (no requirement or sum of its \
+                 squares is that large: a damaged or edited part)"
             ));
         }
         let part: PopulationPart =
