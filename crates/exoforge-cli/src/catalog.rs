@@ -481,7 +481,8 @@ fn quote(s: &str) -> String {
 
 fn add(cat: &mut Catalog, a: &AddArgs) -> Result<Report, CliError> {
     let set = pairs(&a.set, "--set")?;
-    let part = exoforge_study::catalog::add_part(cat, a.kind.as_deref(), a.from.as_deref(), set)?;
+    let part = exoforge_study::catalog::NewPart::read(a.kind.as_deref(), a.from.as_deref(), set)?
+        .add_to(cat)?;
     show(cat, &cat.get(part.key())?, "Added ")
 }
 

@@ -251,13 +251,16 @@ fn capability(
             Some((parse_sex(sex)?, num(h)?, num(m)?))
         }
     };
-    exoforge_study::population::capability(setup, given, for_person).map_err(|e| {
-        match &args.actuators {
-            Some(path) => e.context(&path.display().to_string()),
-            None => e,
-        }
-        .into()
-    })
+    let from = args
+        .actuators
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    Ok(exoforge_study::population::capability(
+        setup,
+        given.map(|c| (c, from.as_str())),
+        for_person,
+    )?)
 }
 
 /// The per-subject rows, written to a staged file (renamed into place when the run succeeds):

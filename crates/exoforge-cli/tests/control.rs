@@ -279,6 +279,13 @@ fn bad_input_is_refused_with_exit_code_2_and_the_reason() {
         ]),
         &["--amplitudes-Nm 0"],
     );
+    // --amplitudes-Nm replaces the file's amplitudes after the file's bench was checked: the
+    // override is held to the same work cap (the review of stop 25: 100 amplitudes passed).
+    let many = vec!["10"; 200].join(",");
+    refused(
+        &exoforge(&["control", "bandwidth", "--amplitudes-Nm", &many]),
+        &["200 amplitudes", "at most 3e7"],
+    );
     refused(
         &exoforge(&["control", "simulate", "--config", "/nonexistent/c.toml"]),
         &["cannot read"],

@@ -294,3 +294,24 @@ fn a_stiff_but_allowed_actuator_is_refused_before_a_minute_long_run() {
     assert!(t0.elapsed().as_secs_f64() < 5.0);
     assert!(msg.contains("3e7 actuator sub-steps"), "{msg}");
 }
+
+#[test]
+fn too_many_experiments_are_refused() {
+    let t = text(LIMPACT);
+    let start = t.find("[[experiment]]").unwrap();
+    let end = t[start..].find("[bandwidth]").unwrap() + start;
+    let block = &t[start..end];
+    let many: String = (0..21)
+        .map(|k| block.replacen("name = \"slow\"", &format!("name = \"slow{k}\""), 1))
+        .map(|b| b.replacen("name = \"fast\"", "name = \"fast_x\"", 1))
+        .enumerate()
+        .map(|(k, b)| b.replace("fast_x", &format!("fast{k}")))
+        .collect();
+    let cfg: ControlConfig =
+        toml::from_str(&format!("{}{many}{}", &t[..start], &t[end..])).unwrap();
+    let msg = cfg.build(false).unwrap_err().to_string();
+    assert!(
+        msg.contains("[[experiment]]") && msg.contains("at most 20"),
+        "{msg}"
+    );
+}

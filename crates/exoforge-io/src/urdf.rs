@@ -109,12 +109,14 @@ pub enum UrdfError {
         /// Line (1-based) of the element that reaches the limit.
         line: u64,
     },
-    /// More `<link>` elements than [`MAX_URDF_LINKS`] (checked before urdf-rs: a 50 000-link
-    /// document took 13 s and 0.8 GB to parse, and its dynamics minutes).
-    #[error("{links} <link> elements; allowed at most {MAX_URDF_LINKS} (a humanoid robot or an exoskeleton has fewer than 100)")]
-    TooManyLinks {
-        /// The number of `<link>` elements found.
-        links: usize,
+    /// More `<link>` or `<joint>` elements than [`MAX_URDF_LINKS`] (checked before urdf-rs: a
+    /// 50 000-link document took 13 s and 0.8 GB to parse, and its dynamics minutes).
+    #[error("{count} <{element}> elements; allowed at most {MAX_URDF_LINKS} (a humanoid robot or an exoskeleton has fewer than 100)")]
+    TooManyElements {
+        /// `link` or `joint`.
+        element: &'static str,
+        /// The number found.
+        count: usize,
     },
     /// The robot has no `<link>` at all.
     #[error("the robot has no <link>")]
@@ -283,8 +285,10 @@ pub fn parse_urdf_str(xml: &str, gravity_mps2: Vec3) -> Result<UrdfModel, UrdfEr
     if let Some(line) = scan.too_deep_at_line {
         return Err(UrdfError::TooDeep { line });
     }
-    if scan.links > MAX_URDF_LINKS {
-        return Err(UrdfError::TooManyLinks { links: scan.links });
+    for (element, count) in [("link", scan.links), ("joint", scan.joints)] {
+        if count > MAX_URDF_LINKS {
+            return Err(UrdfError::TooManyElements { element, count });
+        }
     }
     let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
         message: e.to_string(),
@@ -299,14 +303,15 @@ struct Prescan {
     joints_with_limit: HashSet<String>,
     /// Line of the first element opened at depth [`MAX_XML_DEPTH`] (the scan stops there).
     too_deep_at_line: Option<u64>,
-    /// `<link>` elements directly under `<robot>`.
+    /// `<link>` and `<joint>` elements directly under `<robot>`.
     links: usize,
+    joints: usize,
 }
 
 /// Deepest element nesting accepted in a URDF document.
 pub const MAX_XML_DEPTH: usize = 256;
 
-/// Most links accepted in a URDF document.
+/// Most links (and most joints) accepted in a URDF document.
 pub const MAX_URDF_LINKS: usize = 1000;
 
 /// What a movable joint becomes.
@@ -802,8 +807,12 @@ fn prescan(xml: &str) -> Prescan {
             i = next;
             let Some(tag) = tag else { continue };
             let depth = stack.len();
-            if depth == 1 && tag.name == "link" {
-                scan.links += 1;
+            if depth == 1 {
+                match tag.name.as_str() {
+                    "link" => scan.links += 1,
+                    "joint" => scan.joints += 1,
+                    _ => {}
+                }
             }
             if depth == 2 {
                 let (parent, parent_name) = &stack[1];
@@ -1001,7 +1010,7 @@ mod tests {
         assert_eq!(s.links_with_inertial, HashSet::from(["a&b".to_string()]));
         assert_eq!(s.joints_with_limit, HashSet::from(["j".to_string()]));
         // The robot's own links (not the commented one or the plugin's).
-        assert_eq!(s.links, 3);
+        assert_eq!((s.links, s.joints), (3, 2));
     }
 
     #[test]

@@ -84,8 +84,9 @@ pub fn catalog_add(
     from_file: Option<PathBuf>,
 ) -> PyResult<String> {
     let stored = detached(py, || {
+        let new_part = catalog::NewPart::read(kind.as_deref(), from_file.as_deref(), fields)?;
         let mut cat = open(path, true)?;
-        let part = catalog::add_part(&mut cat, kind.as_deref(), from_file.as_deref(), fields)?;
+        let part = new_part.add_to(&mut cat)?;
         Ok(row(&cat.get(part.key())?))
     })?;
     to_json(&stored)

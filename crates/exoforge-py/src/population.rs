@@ -152,14 +152,7 @@ pub fn population(
             sampling,
         };
         let source = request.source(&mut notes)?;
-        let given = cap_given.is_some();
-        let cap = capability(&setup, cap_given, for_person).map_err(|e| {
-            if given {
-                e.context("actuators")
-            } else {
-                e
-            }
-        })?;
+        let cap = capability(&setup, cap_given.map(|c| (c, "actuators")), for_person)?;
         let run = run_population(&setup, &source, cap, shard, threads, None, &mut |_, _| {})?;
         let mut part = run.part;
         part.notes = notes;

@@ -352,33 +352,8 @@ pub fn design_json(d: &DesignRun) -> Value {
     Value::Object(m)
 }
 
-/// One CSV row per design joint (units in the column names).
+/// The design's table as CSV: `exoforge design --format csv`'s rows
+/// (`exoforge_present::tables::design::summary`, units in the column names).
 pub fn design_csv(d: &DesignRun) -> String {
-    let q = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
-    let mut out = String::from("joint,peak_torque_Nm,rms_torque_Nm,peak_speed_radps,peak_power_W,motor,gearbox,ratio,mass_kg,price,min_margin\n");
-    for (k, j) in d.model.joints.iter().enumerate() {
-        let r = &d.requirements[k].with_design;
-        let c = d.outcome.design[k];
-        let f = |v: Option<f64>| {
-            v.filter(|x| x.is_finite())
-                .map_or(String::new(), |x| x.to_string())
-        };
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            q(&j.name),
-            r.peak_torque_nm,
-            r.rms_torque_nm,
-            r.peak_speed_radps,
-            r.peak_power_w,
-            q(&c.map_or(String::new(), |c| d.parts.motor_specs[c.motor].key.clone())),
-            q(&c.and_then(|c| c.gearbox)
-                .map_or(String::new(), |g| d.parts.gearbox_specs[g].key.clone())),
-            f(c.map(|c| c.ratio)),
-            f(c.and_then(|c| c.mass_kg)),
-            f(c.and_then(|c| c.price)),
-            f(c.map(|c| c.min_margin)),
-        );
-    }
-    out
+    exoforge_present::tables::design::summary(d).to_csv()
 }

@@ -119,32 +119,50 @@ pub fn delimiter(text: &str) -> Result<u8, StudyError> {
     }
 }
 
-/// Adds one part to `cat` from a part TOML file `from` and the field–value pairs `set` (which
-/// override the file's), as `kind` if given; returns the part as stored.
-pub fn add_part(
-    cat: &mut Catalog,
-    kind: Option<&str>,
-    from: Option<&Path>,
-    set: Vec<(String, String)>,
-) -> Result<Part, StudyError> {
-    let selection = kind.map(Selection::parse).transpose()?;
-    let mut fields: Vec<(String, String)> = Vec::new();
-    let mut context = "add".to_string();
-    if let Some(path) = from {
-        let text = exoforge_io::input::read_text(path)
-            .map_err(|e| StudyError::input(format!("from {e}")))?;
-        let name = path.display().to_string();
-        fields = fields_from_toml(&text, &name)?;
-        context = format!("add from {name}");
+/// A part to add, read before any catalog is opened: its fields from a part TOML file and
+/// field–value pairs (which override the file's), and its table or kind if given.
+#[derive(Clone, Debug)]
+pub struct NewPart {
+    selection: Option<Selection>,
+    fields: Vec<(String, String)>,
+    context: String,
+}
+
+impl NewPart {
+    /// Reads the part file `from` (if any) and merges the pairs `set` into its fields.
+    pub fn read(
+        kind: Option<&str>,
+        from: Option<&Path>,
+        set: Vec<(String, String)>,
+    ) -> Result<Self, StudyError> {
+        let selection = kind.map(Selection::parse).transpose()?;
+        let mut fields: Vec<(String, String)> = Vec::new();
+        let mut context = "add".to_string();
+        if let Some(path) = from {
+            let text = exoforge_io::input::read_text(path)
+                .map_err(|e| StudyError::input(format!("from {e}")))?;
+            let name = path.display().to_string();
+            fields = fields_from_toml(&text, &name)?;
+            context = format!("add from {name}");
+        }
+        for (k, v) in set {
+            fields.retain(|(f, _)| *f != k);
+            fields.push((k, v));
+        }
+        if fields.is_empty() {
+            return Err(StudyError::input(
+                "add: nothing to add: give a part file (TOML) and/or FIELD=VALUE pairs",
+            ));
+        }
+        Ok(Self {
+            selection,
+            fields,
+            context,
+        })
     }
-    for (k, v) in set {
-        fields.retain(|(f, _)| *f != k);
-        fields.push((k, v));
+
+    /// Adds the part to `cat`; returns it as stored.
+    pub fn add_to(&self, cat: &mut Catalog) -> Result<Part, StudyError> {
+        Ok(cat.add_fields(self.selection.as_ref(), &self.fields, &self.context)?)
     }
-    if fields.is_empty() {
-        return Err(StudyError::input(
-            "add: nothing to add: give a part file (TOML) and/or FIELD=VALUE pairs",
-        ));
-    }
-    Ok(cat.add_fields(selection.as_ref(), &fields, &context)?)
 }

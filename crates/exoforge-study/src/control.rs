@@ -12,7 +12,7 @@ use exoforge_core::control::config::{
 use exoforge_core::control::fit::{bandwidths, fit, BandwidthTarget, FitResult, PlantParameters};
 use exoforge_core::control::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
 use exoforge_core::control::metrics::{gravity_residual, GravityResidual};
-use exoforge_core::control::sim::MAX_FIT_WORK;
+use exoforge_core::control::sim::{MAX_FIT_WORK, MAX_RUN_WORK};
 use exoforge_core::control::ControlError;
 use std::path::Path;
 
@@ -231,6 +231,28 @@ pub fn bandwidth(
             )));
         }
     }
+    // The file's bench was checked for its joint and amplitudes; --joint and --amplitudes-Nm
+    // can change both.
+    for a in &amplitudes {
+        if *a > MAX_BENCH_AMPLITUDE_NM {
+            return Err(StudyError::input(format!(
+                "amplitude {a} N·m; allowed: above 0, at most {MAX_BENCH_AMPLITUDE_NM} N·m"
+            )));
+        }
+    }
+    let substeps = scenario
+        .torque_bench(joint, plan.noise_nm)
+        .map_err(input)?
+        .substeps();
+    let samples = plan.settings.duration_s() * plan.settings.sample_rate_hz;
+    let work = amplitudes.len() as f64 * samples * substeps as f64;
+    if work > MAX_RUN_WORK {
+        return Err(StudyError::input(format!(
+            "{source}: the bench of {} amplitudes × {samples:.3e} samples (PRBS order {}) × {substeps} actuator sub-steps per sample = {work:.3e}; allowed: at most {MAX_RUN_WORK:e} (fewer amplitudes, a lower bandwidth.prbs_order or fewer periods)",
+            amplitudes.len(),
+            plan.settings.order,
+        )));
+    }
     let mut results = Vec::new();
     for &a in &amplitudes {
         let mut bench = scenario.torque_bench(joint, plan.noise_nm).map_err(input)?;
@@ -245,6 +267,9 @@ pub fn bandwidth(
         results,
     })
 }
+
+/// Largest PRBS amplitude of a bench (N·m), as the file's `bandwidth.amplitudes_Nm`.
+const MAX_BENCH_AMPLITUDE_NM: f64 = 1e3;
 
 /// A plant identification (`control fit`): what was fitted, against which targets, and the
 /// bandwidths the fitted plant gives with the file's own PRBS.
@@ -324,11 +349,14 @@ pub fn fit_plant(
             "{source}: the search's PRBS (--prbs-order {prbs_order}): {e}"
         ))
     })?;
-    let work =
-        max_evaluations as f64 * fit_cfg.targets.len() as f64 * plan.work_per_amplitude(&search);
+    // The search (every evaluation runs each target at the search's PRBS) and the
+    // verification (each target once at the file's PRBS).
+    let targets_count = fit_cfg.targets.len() as f64;
+    let work = max_evaluations as f64 * targets_count * plan.work_per_amplitude(&search)
+        + targets_count * plan.work_per_amplitude(&plan.settings);
     if work > MAX_FIT_WORK {
         return Err(StudyError::input(format!(
-            "{source}: control fit: --max-evaluations {max_evaluations} × {} targets × {:.3e} actuator sub-steps per experiment (PRBS order {prbs_order}, {} sub-steps per sample) = {work:.3e}; allowed: at most {MAX_FIT_WORK:e} (lower --max-evaluations or --prbs-order, or soften the actuator's stiffest mode)",
+            "{source}: control fit: --max-evaluations {max_evaluations} × {} targets × {:.3e} actuator sub-steps per experiment (PRBS order {prbs_order}, {} sub-steps per sample), plus the verification at the file's PRBS = {work:.3e}; allowed: at most {MAX_FIT_WORK:e} (lower --max-evaluations or --prbs-order, fewer targets, or soften the actuator's stiffest mode)",
             fit_cfg.targets.len(),
             plan.work_per_amplitude(&search),
             plan.substeps_per_sample,

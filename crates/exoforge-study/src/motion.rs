@@ -267,7 +267,7 @@ pub fn prepare_motion(spec: &MotionSpec) -> Result<PreparedMotion, StudyError> {
             "motion '{}': time step {step:e} s between samples {k} and {} (t = {} s); allowed: ≥ {MIN_TIME_STEP_S:e} s (at most 100 kHz, as --resample-hz)",
             motion.name,
             k + 1,
-            motion.time_s[k]
+            exoforge_core::number::compact(motion.time_s[k])
         )));
     }
     if motion.period_s.is_some() && spec.cycle_duration_s.is_none() && !loaded.duration_known {

@@ -299,27 +299,31 @@ impl SubjectRequest<'_> {
     }
 }
 
-/// The actuator set whose coverage a run counts: one `given` (a file's or the caller's limits),
-/// or one sized exactly for the person `for_person` (sex, stature m, mass kg), or none;
-/// validated.
+/// The actuator set whose coverage a run counts: one `given` (with the name of where it comes
+/// from, a file or an argument, for its messages), or one sized exactly for the person
+/// `for_person` (sex, stature m, mass kg), or none; validated.
 pub fn capability(
     setup: &PopulationSetup,
-    given: Option<Capability>,
+    given: Option<(Capability, &str)>,
     for_person: Option<(Sex, f64, f64)>,
 ) -> Result<Option<Capability>, StudyError> {
-    let cap = match (given, for_person) {
+    let (cap, from) = match (given, for_person) {
         (None, None) => return Ok(None),
         (Some(_), Some(_)) => {
             return Err(StudyError::input(
                 "actuators: give an actuator set or a person to size it for, not both",
             ))
         }
-        (Some(c), None) => c,
-        (None, Some((sex, stature_m, mass_kg))) => setup
-            .capability_for(sex, stature_m, mass_kg)
-            .map_err(|e| e.context("actuators for"))?,
+        (Some((c, from)), None) => (c, from.to_string()),
+        (None, Some((sex, stature_m, mass_kg))) => (
+            setup
+                .capability_for(sex, stature_m, mass_kg)
+                .map_err(|e| e.context("actuators for"))?,
+            "actuators for".to_string(),
+        ),
     };
-    cap.validate().map_err(StudyError::input)?;
+    cap.validate()
+        .map_err(|e| StudyError::input(format!("{from}: {e}")))?;
     Ok(Some(cap))
 }
 

@@ -518,6 +518,13 @@ impl FitConfig {
     /// Checks every target row and the `fixed` names, so that a bad `[fit]` table is refused
     /// by every command that reads the file, not only by `control fit`.
     pub fn validate(&self) -> Result<(), ControlError> {
+        if self.targets.len() > MAX_FIT_TARGETS {
+            return Err(ControlError::invalid(
+                "fit.targets",
+                format!("{} rows", self.targets.len()),
+                format!("at most {MAX_FIT_TARGETS} (the paper's Table III has 5)"),
+            ));
+        }
         for (row, t) in self.targets.iter().enumerate() {
             t.validate(row)?;
         }
@@ -749,6 +756,13 @@ pub struct ExperimentRun {
 }
 
 use crate::number::compact;
+
+/// Most `[[experiment]]` tables of a scenario (every run's log is kept for the report).
+pub const MAX_EXPERIMENTS: usize = 20;
+/// Most poses of a gravity check.
+pub const MAX_GRAVITY_POSES: usize = 100;
+/// Most rows of `[fit] targets` (each is an experiment of every fit evaluation).
+pub const MAX_FIT_TARGETS: usize = 100;
 
 struct Check;
 
@@ -1599,6 +1613,15 @@ impl ControlConfig {
             .map(|j| initial_rad[j.coordinate])
             .collect();
         let mut experiments = Vec::new();
+        if self.experiments.len() > MAX_EXPERIMENTS {
+            return Err(ControlError::invalid(
+                "[[experiment]]",
+                format!("{} tables", self.experiments.len()),
+                format!(
+                    "at most {MAX_EXPERIMENTS} experiments per scenario (each keeps its whole log)"
+                ),
+            ));
+        }
         for (k, e) in self.experiments.iter().enumerate() {
             let what = |k: &str| format!("experiment '{}': {k}", e.name);
             if e.name.trim().is_empty() {
@@ -1719,6 +1742,13 @@ impl ControlConfig {
         let gravity_check = match &self.gravity_check {
             None => None,
             Some(g) => {
+                if g.poses.len() > MAX_GRAVITY_POSES {
+                    return Err(ControlError::invalid(
+                        "gravity_check.poses",
+                        format!("{} poses", g.poses.len()),
+                        format!("at most {MAX_GRAVITY_POSES}"),
+                    ));
+                }
                 let mut poses = Vec::new();
                 for pose in &g.poses {
                     let mut q = initial_rad.clone();

@@ -65,8 +65,9 @@ pub enum IdentError {
     },
     /// A highest analysed frequency at or below the PRBS's lowest (no line to analyse).
     #[error(
-        "max_frequency_Hz = {max_frequency_hz}; allowed: above the PRBS's lowest frequency, \
-         rate/(2^prbs_order − 1) = {lowest_hz:.4} Hz, up to half the rate"
+        "max_frequency_Hz = {}; allowed: above the PRBS's lowest frequency, \
+         rate/(2^prbs_order − 1) = {lowest_hz:.4} Hz, up to half the rate",
+        crate::number::compact(*max_frequency_hz)
     )]
     EmptyBand {
         /// The highest analysed frequency given (Hz).

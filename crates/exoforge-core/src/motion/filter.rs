@@ -29,7 +29,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SignalError {
     /// A time sample not finite or not after the previous one.
-    #[error("time sample {index} ({} s) is not finite or not after the previous one ({previous} s): time must strictly increase", crate::number::compact(*value))]
+    #[error("time sample {index} ({} s) is not finite or not after the previous one ({} s): time must strictly increase", crate::number::compact(*value), crate::number::compact(*previous))]
     Time {
         /// Index of the sample.
         index: usize,

@@ -99,7 +99,7 @@ pub struct Motion {
 #[derive(Debug, Error, PartialEq)]
 pub enum MotionError {
     /// A time sample not finite or not after the previous one.
-    #[error("motion '{motion}': time sample {index} ({value} s) is not finite or not after the previous one ({previous} s): time must strictly increase")]
+    #[error("motion '{motion}': time sample {index} ({} s) is not finite or not after the previous one ({} s): time must strictly increase", crate::number::compact(*value), crate::number::compact(*previous))]
     Time {
         /// Name of the motion.
         motion: String,
@@ -125,7 +125,7 @@ pub enum MotionError {
         expected: usize,
     },
     /// A non-finite value in a channel.
-    #[error("motion '{motion}': channel '{channel}' sample {index} is {value}: every value must be finite")]
+    #[error("motion '{motion}': channel '{channel}' sample {index} is {}: every value must be finite", crate::number::compact(*value))]
     NotFinite {
         /// Name of the motion.
         motion: String,

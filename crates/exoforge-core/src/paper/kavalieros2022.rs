@@ -243,9 +243,9 @@ impl PaperAngles {
 pub struct PaperInputs {
     /// Sex column of the table used.
     pub sex: Sex,
-    /// Stature (m), in (0, 2.5].
+    /// Stature (m), in (0.5, 2.5].
     pub stature_m: f64,
-    /// Total body mass t_m (kg), in (0, 400].
+    /// Total body mass t_m (kg), in (10, 400].
     pub body_mass_kg: f64,
     /// Total exoskeleton mass (kg), actuators included, in [0, 200].
     pub exo_total_mass_kg: f64,
@@ -339,17 +339,21 @@ impl PaperAngles {
 impl PaperInputs {
     /// Check every field's range (see the field docs).
     pub fn validate(&self) -> Result<(), PaperError> {
+        // The anthropometry's ranges.
+        use crate::anthropometry::{
+            MAX_BODY_MASS_KG, MAX_STATURE_M, MIN_BODY_MASS_KG, MIN_STATURE_M,
+        };
         check(
             "stature_m",
             self.stature_m,
-            |v| v > 0.0 && v <= 2.5,
-            "(0, 2.5] m, finite",
+            |v| v > MIN_STATURE_M && v <= MAX_STATURE_M,
+            "(0.5, 2.5] m, finite",
         )?;
         check(
             "body_mass_kg",
             self.body_mass_kg,
-            |v| v > 0.0 && v <= 400.0,
-            "(0, 400] kg, finite",
+            |v| v > MIN_BODY_MASS_KG && v <= MAX_BODY_MASS_KG,
+            "(10, 400] kg, finite",
         )?;
         check(
             "exo_total_mass_kg",
@@ -1396,12 +1400,12 @@ mod tests {
             PaperError::OutOfRange {
                 field: "body_mass_kg",
                 value: 0.0,
-                allowed: "(0, 400] kg, finite"
+                allowed: "(10, 400] kg, finite"
             }
         );
         assert_eq!(
             err.to_string(),
-            "body_mass_kg = 0 is out of range: allowed (0, 400] kg, finite"
+            "body_mass_kg = 0 is out of range: allowed (10, 400] kg, finite"
         );
         let err = paper_segment_values(&PaperInputs {
             actuator_knee_kg: -1.0,

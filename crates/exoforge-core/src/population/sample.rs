@@ -57,10 +57,17 @@ pub enum Sampling {
     Empirical,
 }
 
-/// Statures a subject may have (m): the range the anthropometry is valid in.
-pub const STATURE_RANGE_M: std::ops::RangeInclusive<f64> = 0.5..=2.5;
-/// Body masses a subject may have (kg).
-pub const MASS_RANGE_KG: std::ops::RangeInclusive<f64> = 20.0..=400.0;
+/// Smallest body mass of a sampled (adult) subject (kg).
+pub const MIN_SAMPLED_MASS_KG: f64 = 20.0;
+
+/// Whether a stature (m) and mass (kg) may be a sampled subject's: the anthropometry's stature
+/// range (0.5, 2.5] m and masses from [`MIN_SAMPLED_MASS_KG`] to 400 kg.
+pub fn is_plausible(stature_m: f64, mass_kg: f64) -> bool {
+    use crate::anthropometry::{MAX_BODY_MASS_KG, MAX_STATURE_M, MIN_STATURE_M};
+    stature_m > MIN_STATURE_M
+        && stature_m <= MAX_STATURE_M
+        && (MIN_SAMPLED_MASS_KG..=MAX_BODY_MASS_KG).contains(&mass_kg)
+}
 
 /// Stature and mass data of one sex, and its log-normal fit.
 #[derive(Clone, Debug, Serialize)]
@@ -93,10 +100,7 @@ impl SexModel {
                 rows.len()
             ));
         }
-        if let Some(i) = rows
-            .iter()
-            .position(|&(h, m)| !(STATURE_RANGE_M.contains(&h) && MASS_RANGE_KG.contains(&m)))
-        {
+        if let Some(i) = rows.iter().position(|&(h, m)| !is_plausible(h, m)) {
             let (h, m) = rows[i];
             return Err(format!(
                 "{source}: row {i} has stature {h} m, mass {m} kg; allowed: stature 0.5 to 2.5 m, mass 20 to 400 kg (statures in metres, masses in kilograms)"
@@ -144,7 +148,7 @@ impl SexModel {
                 let m = l.exp();
                 // Keep draws inside the anthropometry's valid range (a tail of ~1e-9; the fit's
                 // rows lie inside it, so a draw is accepted with a fair probability).
-                if STATURE_RANGE_M.contains(&h) && MASS_RANGE_KG.contains(&m) {
+                if is_plausible(h, m) {
                     return (h, m);
                 }
             },

@@ -121,7 +121,15 @@ fn tables(summary: &PopulationSummary, target: f64) -> Table {
                     METRIC_NAMES
                         .iter()
                         .zip(values)
-                        .map(|(k, v)| ((*k).to_string(), json!(v)))
+                        // A count as a whole number, as in the table.
+                        .map(|(k, v)| {
+                            let v = if stat == "N" {
+                                json!(*v as u64)
+                            } else {
+                                json!(v)
+                            };
+                            ((*k).to_string(), v)
+                        })
                         .collect(),
                 ),
             );

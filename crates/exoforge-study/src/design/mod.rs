@@ -22,8 +22,11 @@ use crate::motion::{MotionSpec, DEFAULT_CUTOFF_HZ};
 use crate::person::{BspChoice, PersonFlags, PersonSpec};
 use crate::study::{Study, StudyOptions, TorqueMethod};
 use exoforge_catalog::DataPolicy;
-use exoforge_core::anthropometry::{BspModel, Sex, SubjectInput};
+use exoforge_core::anthropometry::{
+    BspModel, Sex, MAX_BODY_MASS_KG, MAX_STATURE_M, MIN_BODY_MASS_KG, MIN_STATURE_M,
+};
 use exoforge_core::motion::Side;
+use exoforge_core::number::compact;
 use exoforge_core::sizing::checks::{envelope_at, operating_points};
 use exoforge_core::sizing::{
     mass_feedback, ratio_study, Candidate, Evaluation, JointProfile, LoopOutcome, MotorDemand,
@@ -84,12 +87,25 @@ pub fn study_from_file(cfg: &DesignFile, path: Option<&Path>) -> Result<Study, S
         ..MotionSpec::named(name_or_path)
     };
     if let Some(p) = &cfg.person {
-        // The ranges of what the file gives, named with the file (the study's own check runs
-        // later, without it); a value not given is checked where it is supplied.
-        let (stature_m, mass_kg) = (p.stature_m.unwrap_or(1.7), p.mass_kg.unwrap_or(70.0));
-        SubjectInput::new(Sex::Male, stature_m, mass_kg)
-            .validate()
-            .map_err(|e| StudyError::input(format!("{prefix}[person] {e}")))?;
+        // The ranges of what the file gives, named with the file and its keys (the study's own
+        // check runs later, without them).
+        for (key, value, min, max, unit) in [
+            ("stature_m", p.stature_m, MIN_STATURE_M, MAX_STATURE_M, "m"),
+            (
+                "mass_kg",
+                p.mass_kg,
+                MIN_BODY_MASS_KG,
+                MAX_BODY_MASS_KG,
+                "kg",
+            ),
+        ] {
+            if let Some(v) = value.filter(|v| !(v.is_finite() && *v > min && *v <= max)) {
+                return Err(StudyError::input(format!(
+                    "{prefix}[person] {key} = {} is out of range: allowed ({min}, {max}] {unit}, finite",
+                    compact(v)
+                )));
+            }
+        }
     }
     let person = match &cfg.person {
         None => PersonSpec::default(),
