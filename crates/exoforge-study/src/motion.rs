@@ -241,6 +241,10 @@ fn percent(what: &str, value: f64) -> Result<f64, StudyError> {
 /// shorter steps make the differentiated velocities and accelerations overflow.
 const MIN_TIME_STEP_S: f64 = 1e-5;
 
+/// Largest ground-reaction force magnitude of a motion (N): 20 kN, ten times the weight of a
+/// 200 kg person; a larger one is a unit error (a GRF of 1e300 N was scaled to × 0.0000).
+const MAX_GROUND_FORCE_N: f64 = 2e4;
+
 /// Loads, rescales and differentiates the motion and chooses its stride.
 pub fn prepare_motion(spec: &MotionSpec) -> Result<PreparedMotion, StudyError> {
     let method = Differentiation::from_cutoff_hz(spec.cutoff_hz).ok_or_else(|| {
@@ -275,6 +279,26 @@ pub fn prepare_motion(spec: &MotionSpec) -> Result<PreparedMotion, StudyError> {
             "motion '{}' is cycle-normalised and its source gives no stride duration: give the cycle duration (s) (--cycle-duration-s, cycle_duration_s); velocities need a time base",
             motion.name
         )));
+    }
+    for track in &motion.ground {
+        let peak = track.force_n.iter().enumerate().find(|(_, f)| {
+            let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+            norm.is_nan() || norm > MAX_GROUND_FORCE_N
+        });
+        if let Some((k, f)) = peak {
+            let side = match track.side {
+                exoforge_core::motion::Side::Right => "right",
+                exoforge_core::motion::Side::Left => "left",
+            };
+            return Err(StudyError::input(format!(
+                "motion '{}': the {side} foot's ground reaction at t = {} s is [{}, {}, {}] N; allowed: a magnitude of at most {MAX_GROUND_FORCE_N:e} N (check the force unit)",
+                motion.name,
+                exoforge_core::number::compact(motion.time_s.get(k).copied().unwrap_or(f64::NAN)),
+                exoforge_core::number::compact(f[0]),
+                exoforge_core::number::compact(f[1]),
+                exoforge_core::number::compact(f[2]),
+            )));
+        }
     }
     let mut notes = vec![format!("motion: {} — {}", motion.name, motion.source)];
     notes.extend(loaded.warnings.iter().map(|w| format!("warning: {w}")));

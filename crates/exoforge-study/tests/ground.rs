@@ -191,3 +191,51 @@ fn design_and_population_say_their_ground_reaction_is_estimated() {
     assert!(matches!(setup.ground, GroundSource::Estimated { .. }));
     assert!(setup.notes.iter().any(|n| n == ESTIMATE_ACCURACY));
 }
+
+/// A measured ground reaction in the wrong unit is refused, not scaled away (the review of stop
+/// 25: a GRF of 1e300 N became "ground reaction × 0.0000"); the trial's own one is accepted.
+#[test]
+fn an_implausible_measured_ground_reaction_is_refused() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/gait/opensim_gait2354_subject01_walk1");
+    let spec = |grf: std::path::PathBuf| MotionSpec {
+        grf: Some(grf),
+        external_loads: Some(dir.join("subject01_walk1_grf.xml")),
+        ..MotionSpec::named(dir.join("subject01_walk1_ik.mot").display().to_string())
+    };
+    let study = |grf| Study {
+        motion: spec(grf),
+        person: exoforge_study::person::PersonSpec {
+            sex: Some(exoforge_core::anthropometry::Sex::Male),
+            stature_m: Some(1.8),
+            body_mass_kg: Some(72.6),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    assert!(study(dir.join("subject01_walk1_grf.mot")).prepare().is_ok());
+    let text = std::fs::read_to_string(dir.join("subject01_walk1_grf.mot")).unwrap();
+    // The right foot's vertical force 1000 times too large (a unit error) in every row.
+    let rows: Vec<String> = text
+        .lines()
+        .map(|line| {
+            let mut cells: Vec<String> = line.split('\t').map(str::to_string).collect();
+            if let Some(vy) = cells.get(2).and_then(|c| c.parse::<f64>().ok()) {
+                if cells[0].parse::<f64>().is_ok() {
+                    cells[2] = format!("{}", vy * 1000.0);
+                }
+            }
+            cells.join("\t")
+        })
+        .collect();
+    let tmp = std::env::temp_dir().join(format!("exoforge-grf-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let huge = tmp.join("grf_too_large.mot");
+    std::fs::write(&huge, rows.join("\n") + "\n").unwrap();
+    let e = study(huge).prepare().unwrap_err().to_string();
+    std::fs::remove_dir_all(&tmp).unwrap();
+    assert!(
+        e.contains("foot's ground reaction at t = ") && e.contains("at most 2e4 N"),
+        "{e}"
+    );
+}
