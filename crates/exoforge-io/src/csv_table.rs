@@ -179,7 +179,8 @@ pub fn check_header(file: &str, line: u64, headers: &[String]) -> Result<(), Tab
                 column: i + 1,
             });
         }
-        if let Some(&j) = seen.get(&h.trim().to_ascii_lowercase()) {
+        let key = h.trim().to_ascii_lowercase();
+        if let Some(&j) = seen.get(&key) {
             return Err(TableError::DuplicateColumn {
                 file: file.to_string(),
                 line,
@@ -188,7 +189,7 @@ pub fn check_header(file: &str, line: u64, headers: &[String]) -> Result<(), Tab
                 second: i + 1,
             });
         }
-        seen.insert(h.trim().to_ascii_lowercase(), i);
+        seen.insert(key, i);
     }
     Ok(())
 }

@@ -7,12 +7,13 @@
 
 use crate::error::StudyError;
 use exoforge_core::control::config::{
-    ActuatorKind, BandwidthPlan, ControlConfig, ExperimentRun, Scenario,
+    check_bench_work, ActuatorKind, BandwidthPlan, ControlConfig, ExperimentRun, Scenario,
+    MAX_BENCH_AMPLITUDE_NM,
 };
 use exoforge_core::control::fit::{bandwidths, fit, BandwidthTarget, FitResult, PlantParameters};
 use exoforge_core::control::ident::{prbs_experiment, BandwidthResult, PrbsSettings};
 use exoforge_core::control::metrics::{gravity_residual, GravityResidual};
-use exoforge_core::control::sim::{MAX_FIT_WORK, MAX_RUN_WORK};
+use exoforge_core::control::sim::MAX_FIT_WORK;
 use exoforge_core::control::ControlError;
 use std::path::Path;
 
@@ -244,15 +245,13 @@ pub fn bandwidth(
         .torque_bench(joint, plan.noise_nm)
         .map_err(input)?
         .substeps();
-    let samples = plan.settings.duration_s() * plan.settings.sample_rate_hz;
-    let work = amplitudes.len() as f64 * samples * substeps as f64;
-    if work > MAX_RUN_WORK {
-        return Err(StudyError::input(format!(
-            "{source}: the bench of {} amplitudes × {samples:.3e} samples (PRBS order {}) × {substeps} actuator sub-steps per sample = {work:.3e}; allowed: at most {MAX_RUN_WORK:e} (fewer amplitudes, a lower bandwidth.prbs_order or fewer periods)",
-            amplitudes.len(),
-            plan.settings.order,
-        )));
-    }
+    check_bench_work(
+        &format!("{source}: the bench (--joint, --amplitudes-Nm)"),
+        &plan.settings,
+        substeps,
+        amplitudes.len(),
+    )
+    .map_err(input)?;
     let mut results = Vec::new();
     for &a in &amplitudes {
         let mut bench = scenario.torque_bench(joint, plan.noise_nm).map_err(input)?;
@@ -267,9 +266,6 @@ pub fn bandwidth(
         results,
     })
 }
-
-/// Largest PRBS amplitude of a bench (N·m), as the file's `bandwidth.amplitudes_Nm`.
-const MAX_BENCH_AMPLITUDE_NM: f64 = 1e3;
 
 /// A plant identification (`control fit`): what was fitted, against which targets, and the
 /// bandwidths the fitted plant gives with the file's own PRBS.

@@ -715,8 +715,45 @@ pub struct BandwidthPlan {
 impl BandwidthPlan {
     /// Actuator sub-steps of one amplitude's experiment with the PRBS `settings`.
     pub fn work_per_amplitude(&self, settings: &PrbsSettings) -> f64 {
-        settings.duration_s() * settings.sample_rate_hz * self.substeps_per_sample as f64
+        bench_work(settings, self.substeps_per_sample, 1)
     }
+}
+
+/// Largest PRBS amplitude of a torque bench (N·m).
+pub const MAX_BENCH_AMPLITUDE_NM: f64 = 1e3;
+
+/// Actuator sub-steps of `experiments` bench experiments with the PRBS `settings` at
+/// `substeps_per_sample`: samples (2^order − 1)·(periods + transient) × sub-steps × experiments.
+pub fn bench_work(settings: &PrbsSettings, substeps_per_sample: usize, experiments: usize) -> f64 {
+    settings.duration_s()
+        * settings.sample_rate_hz
+        * substeps_per_sample as f64
+        * experiments as f64
+}
+
+/// [`bench_work`], refused above [`super::sim::MAX_RUN_WORK`] as an error naming `key`.
+pub fn check_bench_work(
+    key: &str,
+    settings: &PrbsSettings,
+    substeps_per_sample: usize,
+    amplitudes: usize,
+) -> Result<(), ControlError> {
+    let work = bench_work(settings, substeps_per_sample, amplitudes);
+    if work > super::sim::MAX_RUN_WORK {
+        return Err(ControlError::invalid(
+            key,
+            format!(
+                "{amplitudes} amplitudes × (2^{} − 1) samples × {} periods × {substeps_per_sample} sub-steps = {work:.3e}",
+                settings.order,
+                settings.periods + settings.transient_periods,
+            ),
+            format!(
+                "at most {:e} actuator sub-steps (fewer amplitudes, a lower prbs_order or fewer periods)",
+                super::sim::MAX_RUN_WORK
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Everything built from a [`ControlConfig`].
@@ -1682,7 +1719,7 @@ impl ControlConfig {
             Some(b) => {
                 let joint = actuated_index("bandwidth.joint".into(), &b.joint)?;
                 for a in &b.amplitudes_nm {
-                    Check::positive("bandwidth.amplitudes_Nm", *a, 1e3)?;
+                    Check::positive("bandwidth.amplitudes_Nm", *a, MAX_BENCH_AMPLITUDE_NM)?;
                 }
                 let settings = PrbsSettings {
                     order: b.prbs_order,
@@ -1710,21 +1747,12 @@ impl ControlConfig {
                     h,
                     &j.name,
                 )?;
-                let samples = settings.duration_s() * rate;
-                if samples * per_sample as f64 * b.amplitudes_nm.len() as f64
-                    > super::sim::MAX_RUN_WORK
-                {
-                    return Err(ControlError::invalid(
-                        "bandwidth.prbs_order, periods, transient_periods, amplitudes_Nm",
-                        format!(
-                            "2^{} − 1 samples × {} periods × {} amplitudes × {per_sample} sub-steps",
-                            b.prbs_order,
-                            b.periods + b.transient_periods,
-                            b.amplitudes_nm.len()
-                        ),
-                        format!("at most {:e} actuator sub-steps", super::sim::MAX_RUN_WORK),
-                    ));
-                }
+                check_bench_work(
+                    "bandwidth.prbs_order, periods, transient_periods, amplitudes_Nm",
+                    &settings,
+                    per_sample,
+                    b.amplitudes_nm.len(),
+                )?;
                 Some(BandwidthPlan {
                     joint,
                     settings,
